@@ -1,0 +1,43 @@
+# Shared CMake helpers for the AMIGO C cores (included through amigo_dynamics/cmake/core.cmake).
+include_guard(GLOBAL)
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(AMIGO_CHECK REQUIRED IMPORTED_TARGET check)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Strict C11, no -ffast-math (GUIDE.md section 2).
+function(amigo_core_options target)
+  set_target_properties(${target} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                                             POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic -Wshadow -Werror>)
+  target_compile_definitions(${target} PRIVATE _XOPEN_SOURCE=700)
+endfunction()
+
+# One Check test program per test/unit/test_<module>.c, registered with ctest.
+function(amigo_add_unit_tests pkg core dir)
+  file(GLOB _tests CONFIGURE_DEPENDS "${dir}/test_*.c")
+  foreach(_t ${_tests})
+    get_filename_component(_name "${_t}" NAME_WE)
+    add_executable(${pkg}_${_name} "${_t}")
+    amigo_core_options(${pkg}_${_name})
+    target_link_libraries(${pkg}_${_name} PRIVATE ${core} PkgConfig::AMIGO_CHECK)
+    add_test(NAME ${pkg}_${_name} COMMAND ${pkg}_${_name})
+    set_tests_properties(${pkg}_${_name} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300" LABELS core)
+  endforeach()
+endfunction()
+
+# One command-line program amigo_<stem> per src/tools/<stem>.c (stems beginning with '_' are
+# shared helpers compiled into every tool of the package).
+function(amigo_add_tools pkg core dir)
+  file(GLOB _tools CONFIGURE_DEPENDS "${dir}/*.c")
+  foreach(_t ${_tools})
+    get_filename_component(_name "${_t}" NAME_WE)
+    add_executable(amigo_${_name} "${_t}")
+    amigo_core_options(amigo_${_name})
+    target_link_libraries(amigo_${_name} PRIVATE ${core})
+    set_target_properties(amigo_${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+  endforeach()
+endfunction()

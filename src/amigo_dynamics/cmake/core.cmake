@@ -1,0 +1,24 @@
+# The ROS-free C11 core of amigo_dynamics: library, unit tests (Check, via ctest) and CLI tools.
+# Included by this package's CMakeLists.txt, and by the cores that depend on it
+# (amigo_gnc, amigo_swarm), so that each of them builds standalone with plain CMake.
+include_guard(GLOBAL)
+get_filename_component(AMIGO_DYNAMICS_DIR "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+include("${CMAKE_CURRENT_LIST_DIR}/amigo_common.cmake")
+
+# SUNDIALS 6.4 (Debian libsundials-dev): plain find_library, the exported config references
+# static archives Debian may not ship.
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+foreach(_lib cvode nvecserial sunmatrixdense sunlinsoldense sunmatrixband sunlinsolband)
+  find_library(SUNDIALS_${_lib}_LIBRARY NAMES sundials_${_lib} REQUIRED)
+  list(APPEND AMIGO_SUNDIALS_LIBRARIES ${SUNDIALS_${_lib}_LIBRARY})
+endforeach()
+
+file(GLOB AMIGO_DYNAMICS_CORE_SRC CONFIGURE_DEPENDS "${AMIGO_DYNAMICS_DIR}/src/core/*.c")
+add_library(amigo_dynamics_core STATIC ${AMIGO_DYNAMICS_CORE_SRC})
+amigo_core_options(amigo_dynamics_core)
+target_include_directories(amigo_dynamics_core PUBLIC "${AMIGO_DYNAMICS_DIR}/include" ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(amigo_dynamics_core PUBLIC ${AMIGO_SUNDIALS_LIBRARIES} Threads::Threads m)
+target_compile_definitions(amigo_dynamics_core PUBLIC AMIGO_DATA_DIR="${AMIGO_DYNAMICS_DIR}/data")
+
+amigo_add_unit_tests(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/test/unit")
+amigo_add_tools(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/src/tools")

@@ -1,0 +1,21 @@
+# The ROS-free C11 core of amigo_gnc: library, unit tests (Check, via ctest) and CLI tools.
+include_guard(GLOBAL)
+get_filename_component(AMIGO_GNC_DIR "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+# Dependencies point one way (GUIDE.md 1): this core builds on the amigo_dynamics core.
+include("${AMIGO_GNC_DIR}/../amigo_dynamics/cmake/core.cmake")
+
+file(GLOB AMIGO_GNC_CORE_SRC CONFIGURE_DEPENDS "${AMIGO_GNC_DIR}/src/core/*.c")
+if(AMIGO_GNC_CORE_SRC)
+  add_library(amigo_gnc_core STATIC ${AMIGO_GNC_CORE_SRC})
+  amigo_core_options(amigo_gnc_core)
+  target_include_directories(amigo_gnc_core PUBLIC "${AMIGO_GNC_DIR}/include")
+  set(_amigo_gnc_link PUBLIC)
+else() # no modules yet
+  add_library(amigo_gnc_core INTERFACE)
+  target_include_directories(amigo_gnc_core INTERFACE "${AMIGO_GNC_DIR}/include")
+  set(_amigo_gnc_link INTERFACE)
+endif()
+target_link_libraries(amigo_gnc_core ${_amigo_gnc_link} amigo_dynamics_core)
+
+amigo_add_unit_tests(amigo_gnc amigo_gnc_core "${AMIGO_GNC_DIR}/test/unit")
+amigo_add_tools(amigo_gnc amigo_gnc_core "${AMIGO_GNC_DIR}/src/tools")

@@ -1,0 +1,3 @@
+# roscpp shims of amigo_gnc (only inside the catkin workspace).
+find_package(catkin REQUIRED COMPONENTS roscpp amigo_msgs)
+catkin_package(INCLUDE_DIRS include LIBRARIES amigo_gnc_core CATKIN_DEPENDS roscpp amigo_msgs)

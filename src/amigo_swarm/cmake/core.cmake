@@ -1,0 +1,21 @@
+# The ROS-free C11 core of amigo_swarm: library, unit tests (Check, via ctest) and CLI tools.
+include_guard(GLOBAL)
+get_filename_component(AMIGO_SWARM_DIR "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+# Dependencies point one way (GUIDE.md 1): this core builds on the amigo_gnc core.
+include("${AMIGO_SWARM_DIR}/../amigo_gnc/cmake/core.cmake")
+
+file(GLOB AMIGO_SWARM_CORE_SRC CONFIGURE_DEPENDS "${AMIGO_SWARM_DIR}/src/core/*.c")
+if(AMIGO_SWARM_CORE_SRC)
+  add_library(amigo_swarm_core STATIC ${AMIGO_SWARM_CORE_SRC})
+  amigo_core_options(amigo_swarm_core)
+  target_include_directories(amigo_swarm_core PUBLIC "${AMIGO_SWARM_DIR}/include")
+  set(_amigo_swarm_link PUBLIC)
+else() # no modules yet
+  add_library(amigo_swarm_core INTERFACE)
+  target_include_directories(amigo_swarm_core INTERFACE "${AMIGO_SWARM_DIR}/include")
+  set(_amigo_swarm_link INTERFACE)
+endif()
+target_link_libraries(amigo_swarm_core ${_amigo_swarm_link} amigo_gnc_core)
+
+amigo_add_unit_tests(amigo_swarm amigo_swarm_core "${AMIGO_SWARM_DIR}/test/unit")
+amigo_add_tools(amigo_swarm amigo_swarm_core "${AMIGO_SWARM_DIR}/src/tools")
