@@ -19,6 +19,8 @@ endfunction()
 # One Check test program per test/unit/test_<module>.c, registered with ctest.
 function(amigo_add_unit_tests pkg core dir)
   file(GLOB _tests CONFIGURE_DEPENDS "${dir}/test_*.c")
+  # test_urdf_*.c link the urdfdom adapter amigo_urdf: registered by amigo_dynamics/cmake/urdf.cmake
+  list(FILTER _tests EXCLUDE REGEX "/test_urdf_[^/]*\\.c$")
   foreach(_t ${_tests})
     get_filename_component(_name "${_t}" NAME_WE)
     add_executable(${pkg}_${_name} "${_t}")
