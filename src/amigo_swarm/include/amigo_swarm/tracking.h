@@ -100,6 +100,14 @@ typedef struct amigo_tracking_ellipsoid {
 amigo_status amigo_tracking_ellipsoid_los(void *user, const double origin_A_m[3], const double dir_A[3],
                                           double t_max_m, int *hit);
 
+/**
+ * amigo_tracking_los_fn on the shape mesh: @p user is a `const amigo_bvh *` (amigo_dynamics/bvh.h),
+ * the query is amigo_surface_raycast() (the BODY team's exact Moller-Trumbore ray cast).
+ * @return AMIGO_OK, or amigo_surface_raycast()'s negative status (AMIGO_ERR_NULL, _NONFINITE, _RANGE).
+ */
+amigo_status amigo_tracking_mesh_los(void *user, const double origin_A_m[3], const double dir_A[3],
+                                     double t_max_m, int *hit);
+
 /** @return defaults: station point 2 km over A's +x in asteroid_inertial, Itokawa's spin (12.132 h). */
 amigo_tracking_mothership_params amigo_tracking_mothership_params_default(void);
 /** @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM (a field outside its documented range). */

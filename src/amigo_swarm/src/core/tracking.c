@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
 
 amigo_tracking_mothership_params amigo_tracking_mothership_params_default(void)
@@ -208,6 +209,12 @@ amigo_status amigo_tracking_ellipsoid_los(void *user, const double origin_A_m[3]
     double t1 = (-B - sqrt(disc)) / A; /* nearer root; both roots share a sign since C > 0 */
     *hit = (t1 >= 0.0 && t1 <= t_max_m) ? 1 : 0;
     return AMIGO_OK;
+}
+
+amigo_status amigo_tracking_mesh_los(void *user, const double origin_A_m[3], const double dir_A[3],
+                                     double t_max_m, int *hit)
+{
+    return amigo_surface_raycast((const amigo_bvh *)user, origin_A_m, dir_A, t_max_m, hit, NULL, NULL);
 }
 
 amigo_status amigo_tracking_visible(const amigo_tracking_sensor_params *sp, const double r_MA_A_m[3],

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_swarm/tracking.h"
 
@@ -246,6 +247,34 @@ START_TEST(visibility_with_occluder)
 }
 END_TEST
 
+/* The same geometry on a mesh occluder: a regular octahedron of circumradius 500 m (its faces are
+ * 500/sqrt(3) = 288.7 m from the centre), through the BODY team's ray cast. */
+START_TEST(visibility_with_mesh_occluder)
+{
+    double v[18] = {500, 0, 0, -500, 0, 0, 0, 500, 0, 0, -500, 0, 0, 0, 500, 0, 0, -500};
+    uint32_t f[24] = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+    amigo_shape sh = {6, 8, v, f};
+    amigo_bvh *b = NULL;
+    ck_assert_int_eq(amigo_bvh_create(&sh, &b), AMIGO_OK);
+    amigo_tracking_sensor_params sp = amigo_tracking_sensor_params_default();
+    const double rM[3] = {2000, 0, 0}, near_side[3] = {501, 0, 0}, far_side[3] = {-501, 0, 0};
+    /* (0, 300, 0): |x|+|y|+|z| = 300 < 500, inside the body; (200, 0, 400): 600 > 500, outside,
+     * and along the line from the mothership |x|+|z| = 2000 - 1400 s stays >= 600 */
+    const double inside[3] = {0, 300, 0}, above[3] = {200, 0, 400};
+    int vis = -1;
+    ck_assert_int_eq(amigo_tracking_visible(&sp, rM, near_side, amigo_tracking_mesh_los, b, &vis), AMIGO_OK);
+    ck_assert_int_eq(vis, 1);
+    ck_assert_int_eq(amigo_tracking_visible(&sp, rM, far_side, amigo_tracking_mesh_los, b, &vis), AMIGO_OK);
+    ck_assert_int_eq(vis, 0);
+    ck_assert_int_eq(amigo_tracking_visible(&sp, rM, inside, amigo_tracking_mesh_los, b, &vis), AMIGO_OK);
+    ck_assert_int_eq(vis, 0);
+    ck_assert_int_eq(amigo_tracking_visible(&sp, rM, above, amigo_tracking_mesh_los, b, &vis), AMIGO_OK);
+    ck_assert_int_eq(vis, 1);
+    ck_assert_int_eq(amigo_tracking_visible(&sp, rM, near_side, amigo_tracking_mesh_los, NULL, &vis), AMIGO_ERR_NULL);
+    amigo_bvh_destroy(b);
+}
+END_TEST
+
 START_TEST(sensor_params_validation)
 {
     amigo_tracking_sensor_params p = amigo_tracking_sensor_params_default(), b;
@@ -339,6 +368,7 @@ int main(void)
     tcase_add_test(tc, measurement_errors);
     tcase_add_test(tc, ellipsoid_occluder);
     tcase_add_test(tc, visibility_with_occluder);
+    tcase_add_test(tc, visibility_with_mesh_occluder);
     tcase_add_test(tc, sensor_params_validation);
     tcase_add_test(tc, noisy_measurement_statistics);
     tcase_add_test(tc, figures_of_merit);
