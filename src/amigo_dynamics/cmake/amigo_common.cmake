@@ -2,7 +2,9 @@
 include_guard(GLOBAL)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
-pkg_check_modules(AMIGO_CHECK REQUIRED IMPORTED_TARGET check)
+# GLOBAL: catkin_make builds every package in one CMake tree; the imported target must be visible in
+# the amigo_gnc / amigo_swarm directories too (include_guard stops a second pkg_check_modules)
+pkg_check_modules(AMIGO_CHECK REQUIRED IMPORTED_TARGET GLOBAL check)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -8,7 +8,7 @@ get_filename_component(_amigo_urdf_pkg "${CMAKE_CURRENT_LIST_DIR}/.." REALPATH)
 get_filename_component(AMIGO_REPO_ROOT "${_amigo_urdf_pkg}/../.." REALPATH)
 
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(AMIGO_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(AMIGO_URDFDOM REQUIRED IMPORTED_TARGET GLOBAL urdfdom)
 
 add_library(amigo_urdf STATIC "${_amigo_urdf_pkg}/src/urdf/urdf_model.cpp")
 set_target_properties(amigo_urdf PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
