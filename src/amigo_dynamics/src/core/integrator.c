@@ -23,6 +23,7 @@ struct amigo_ode {
     void *user;
     int ready;   /* reset has been called */
     int fatal;   /* CVODE: the right-hand side failed unrecoverably since the last reset */
+    int after_root; /* CVODE: the last advance stopped at a root */
     int dir;     /* direction of integration since the last reset: 0 unknown, +1, -1 */
     double t;    /* current time */
     double *y;   /* current state (RK4: the integrator state; CVODE: a copy of the last output) */
@@ -228,6 +229,7 @@ amigo_status amigo_ode_reset(amigo_ode *o, double t0, const double *y0)
     o->dir = 0;
     o->ready = 1;
     o->fatal = 0;
+    o->after_root = 0;
     o->n_steps = o->n_rhs = o->n_g = 0;
     o->h_last = 0.0;
     return AMIGO_OK;
@@ -367,6 +369,17 @@ static amigo_status cv_advance(amigo_ode *o, double t_out, double *t_reached, do
     if (CVodeSetStopTime(o->mem, t_out) != CV_SUCCESS) return AMIGO_ERR_INTEGRATOR;
     realtype tret = o->t;
     int flag = CVode(o->mem, t_out, o->yv, &tret, CV_NORMAL);
+    if (flag == CV_ILL_INPUT && o->after_root) {
+        /* CVODE (cvRcheck2) refuses to go on when an event function is exactly 0 both at the root it
+         * returned and a roundoff-sized step later ("root found at and very near t"): this happens
+         * when g has cancellation (|r| - R at |r| ~ 1e4 m). Restart from the root state: CVODE then
+         * treats the zero at the initial time as inactive until g leaves 0. */
+        memcpy(N_VGetArrayPointer(o->yv), o->y, n * sizeof(double));
+        if (CVodeReInit(o->mem, o->t, o->yv) != CV_SUCCESS) return AMIGO_ERR_INTEGRATOR;
+        if (CVodeSetStopTime(o->mem, t_out) != CV_SUCCESS) return AMIGO_ERR_INTEGRATOR;
+        flag = CVode(o->mem, t_out, o->yv, &tret, CV_NORMAL);
+    }
+    o->after_root = 0;
     const double *yv = N_VGetArrayPointer(o->yv);
     amigo_status st;
     if (flag == CV_SUCCESS || flag == CV_TSTOP_RETURN) {
@@ -375,6 +388,7 @@ static amigo_status cv_advance(amigo_ode *o, double t_out, double *t_reached, do
     } else if (flag == CV_ROOT_RETURN) {
         st = AMIGO_INFO_EVENT;
         if (CVodeGetRootInfo(o->mem, o->rootdir) != CV_SUCCESS) return AMIGO_ERR_INTEGRATOR;
+        o->after_root = 1;
     } else if (o->fatal) {
         return AMIGO_ERR_INTEGRATOR;
     } else if (flag == CV_TOO_MUCH_WORK) {

@@ -176,6 +176,45 @@ END_TEST
 START_TEST(events_rk4) { check_events(AMIGO_ODE_RK4); }
 END_TEST
 
+/* an event function with cancellation: CVODE sees it exactly 0 at the root and just after */
+static int cancel_root(double t, const double *y, double *g, void *u)
+{
+    (void)t;
+    (void)u;
+    g[0] = (1e4 + y[0]) - 1e4;
+    return 0;
+}
+
+START_TEST(event_with_cancellation_continues)
+{
+    for (int m = 0; m < 3; ++m) {
+        amigo_ode_params p = amigo_ode_params_default();
+        p.method = (amigo_ode_method)m;
+        p.n = 2;
+        p.n_roots = 1;
+        p.rtol = 1e-12;
+        p.atol = 1e-12;
+        p.h_s = 0.01;
+        amigo_ode *o = NULL;
+        ck_assert_int_eq(amigo_ode_create(&p, osc_rhs, cancel_root, NULL, NULL, &o), AMIGO_OK);
+        double y0[2] = {1.0, 0.0}, y[2], tr;
+        int roots[1], n_ev = 0;
+        ck_assert_int_eq(amigo_ode_reset(o, 0.0, y0), AMIGO_OK);
+        amigo_status st;
+        while ((st = amigo_ode_advance(o, 6.0, &tr, y, roots)) == AMIGO_INFO_EVENT) {
+            ck_assert_double_eq_tol(tr, (n_ev + 0.5) * AMIGO_PI, 1e-9);
+            ++n_ev;
+            ck_assert_int_le(n_ev, 2);
+        }
+        ck_assert_int_eq(st, AMIGO_OK);
+        ck_assert_int_eq(n_ev, 2);
+        ck_assert(tr == 6.0);
+        ck_assert_double_eq_tol(y[0], cos(6.0), 1e-9);
+        amigo_ode_destroy(o);
+    }
+}
+END_TEST
+
 /* ---- reset after a discontinuity ---- */
 
 typedef struct { double slope; double t_switch; } pw_ctx;
@@ -421,6 +460,7 @@ int main(void)
     tcase_add_test(tc, events_cvode_adams);
     tcase_add_test(tc, events_cvode_bdf);
     tcase_add_test(tc, events_rk4);
+    tcase_add_test(tc, event_with_cancellation_continues);
     tcase_add_test(tc, reset_after_discontinuity);
     tcase_add_test(tc, projection_keeps_quaternion_unit);
     tcase_add_test(tc, params_validate_negatives);
