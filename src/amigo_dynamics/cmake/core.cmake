@@ -20,5 +20,11 @@ target_include_directories(amigo_dynamics_core PUBLIC "${AMIGO_DYNAMICS_DIR}/inc
 target_link_libraries(amigo_dynamics_core PUBLIC ${AMIGO_SUNDIALS_LIBRARIES} Threads::Threads m)
 target_compile_definitions(amigo_dynamics_core PUBLIC AMIGO_DATA_DIR="${AMIGO_DYNAMICS_DIR}/data")
 
+# GRAV: the polyhedron-gravity AVX2+FMA kernel (runtime-dispatched, scalar fallback): only this
+# one file gets -mavx2 -mfma.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties("${AMIGO_DYNAMICS_DIR}/src/core/polygrav_avx2.c" PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+endif()
+
 amigo_add_unit_tests(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/test/unit")
 amigo_add_tools(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/src/tools")

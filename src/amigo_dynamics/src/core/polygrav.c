@@ -208,7 +208,8 @@ amigo_status amigo_polygrav_create(const amigo_shape *s, double density_kgm3, am
 /**
  * L_e = ln((r1 + r2 + e)/(r1 + r2 - e)) without cancellation: when the point projects inside the
  * edge (r1.r2 < 0), r1 + r2 - e = 2 |r1 x r2|^2 / ((r1 r2 - r1.r2)(r1 + r2 + e)); otherwise the direct
- * difference is well conditioned. 0 on the edge / at its end points (see polygrav.h).
+ * difference is well conditioned, and for distant edges L = 2 atanh(e/(r1 + r2)) keeps full relative
+ * accuracy as L -> 0. 0 on the edge / at its end points (see polygrav.h).
  */
 static double edge_L(const double r1[3], const double r2[3], double R1, double R2, double len)
 {
@@ -224,6 +225,9 @@ static double edge_L(const double r1[3], const double r2[3], double R1, double R
     }
     double b = R1 + R2 - len;
     if (b <= PG_ON_TOL * a) return 0.0;
+    double sat = len / (R1 + R2);
+    /* ln(a/b) = 2 atanh(e/(r1+r2)): accurate for the small L of distant edges (a/b -> 1) */
+    if (sat <= PG_ATANH_MAX) return 2.0 * atanh(sat);
     return log(a / b);
 }
 

@@ -33,6 +33,10 @@ typedef struct pg_edge {
 /** Relative tolerance of the on-face / on-edge tests (see polygrav.h). */
 #define PG_ON_TOL 1e-14
 
+/** L_e = 2 atanh(e / (r1 + r2)) is used for e / (r1 + r2) <= this (and r1.r2 >= 0), the log of the
+ *  ratio above (fdlibm's atanh-series range, 3 - 2 sqrt2). */
+#define PG_ATANH_MAX 0.1715728752538099
+
 struct amigo_polygrav {
     double density_kgm3, Grho, gm, volume_m3, com[3];
     size_t nv, nf, ne;
@@ -48,6 +52,12 @@ struct amigo_polygrav {
 
 /** 1 when the AVX2+FMA kernel was built (SLEEF found) and this CPU runs it. */
 int amigo_polygrav_avx2_available(void);
+
+/**
+ * Self-check of the AVX2 kernel's own log-ratio and atan2 against libm on 800000 random arguments.
+ * @return 1 and the maximum relative errors when the kernel is available, 0 otherwise.
+ */
+int amigo_polygrav_avx2_math_check(double *max_rel_log, double *max_rel_atan2);
 
 /**
  * Fast kernel: U, g, H, Laplacian at 4 points P4 (x0 y0 z0 x1 ...), all finite, with workspace ws
