@@ -1,0 +1,191 @@
+/* Per-robot hop sequencer state machine; see sequencer.h. */
+#include "amigo_gnc/sequencer.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "amigo_dynamics/vec.h"
+
+amigo_seq_params amigo_seq_params_default(void)
+{
+    amigo_seq_params p;
+    p.plan_timeout_s = 60.0;
+    p.orient_tol_rad = 0.05;
+    p.orient_rate_tol_radps = 5e-4;
+    p.orient_hold_s = 10.0;
+    p.orient_timeout_s = 3000.0;   /* a full detumble at 30 uN is ~1500 s (attsim) */
+    p.burn_timeout_s = 900.0;      /* 5 cm/s at 2.3e-4 m/s^2 is ~220 s (NOTES.md) */
+    p.coast_timeout_s = 20000.0;
+    p.rest_speed_mps = 1e-3;
+    p.rest_rate_radps = 1e-3;
+    p.settle_hold_s = 30.0;
+    p.tilt_max_rad = 0.35;
+    p.tilt_ok_rad = 0.1;
+    p.upright_timeout_s = 600.0;
+    p.upright_max_attempts = 3;
+    p.science_dwell_s = 600.0;
+    p.propellant_reserve_kg = 5e-4;
+    return p;
+}
+
+static int pos(double x) { return isfinite(x) && x > 0.0; }
+static int nonneg(double x) { return isfinite(x) && x >= 0.0; }
+
+amigo_status amigo_seq_params_validate(const amigo_seq_params *p)
+{
+    if (p == NULL) return AMIGO_ERR_NULL;
+    if (!pos(p->plan_timeout_s) || !pos(p->orient_tol_rad) || !pos(p->orient_rate_tol_radps) ||
+        !nonneg(p->orient_hold_s) || !pos(p->orient_timeout_s) || !pos(p->burn_timeout_s) ||
+        !pos(p->coast_timeout_s) || !pos(p->rest_speed_mps) || !pos(p->rest_rate_radps) ||
+        !nonneg(p->settle_hold_s) || !pos(p->tilt_max_rad) || p->tilt_max_rad > AMIGO_PI ||
+        !pos(p->tilt_ok_rad) || p->tilt_ok_rad > p->tilt_max_rad || !pos(p->upright_timeout_s) ||
+        p->upright_max_attempts < 1 || !nonneg(p->science_dwell_s) || !nonneg(p->propellant_reserve_kg))
+        return AMIGO_ERR_PARAM;
+    return AMIGO_OK;
+}
+
+amigo_status amigo_seq_init(const amigo_seq_params *p, amigo_seq_state *s)
+{
+    if (p == NULL || s == NULL) return AMIGO_ERR_NULL;
+    amigo_status st = amigo_seq_params_validate(p);
+    if (st != AMIGO_OK) return st;
+    memset(s, 0, sizeof *s);
+    s->id = AMIGO_SEQ_IDLE;
+    s->t_cond_s = NAN;
+    return AMIGO_OK;
+}
+
+amigo_status amigo_seq_reset(const amigo_seq_params *p, amigo_seq_state *s) { return amigo_seq_init(p, s); }
+
+const char *amigo_seq_state_name(amigo_seq_state_id id)
+{
+    static const char *const n[] = {"idle", "plan", "orient", "burn", "coast", "touchdown",
+                                    "settle", "upright", "science", "done", "fault"};
+    return ((unsigned)id < sizeof n / sizeof n[0]) ? n[id] : "?";
+}
+
+const char *amigo_seq_reason_name(amigo_seq_reason r)
+{
+    static const char *const n[] = {"none", "target", "no_target", "plan_ready", "plan_failed", "plan_timeout",
+                                    "oriented", "orient_timeout", "burn_done", "burn_timeout", "contact",
+                                    "coast_timeout", "bounce", "at_rest", "moving", "upright_ok", "tipped",
+                                    "upright_done", "upright_retry", "upright_failed", "dwell_done",
+                                    "low_propellant"};
+    return ((unsigned)r < sizeof n / sizeof n[0]) ? n[r] : "?";
+}
+
+static void outputs_for(amigo_seq_state_id id, amigo_seq_output *o)
+{
+    o->state = id;
+    o->actuation = AMIGO_SEQ_ACT_OFF;
+    o->target = AMIGO_SEQ_TGT_NONE;
+    switch (id) {
+    case AMIGO_SEQ_ORIENT: o->actuation = AMIGO_SEQ_ACT_ATTITUDE; o->target = AMIGO_SEQ_TGT_LAUNCH; break;
+    case AMIGO_SEQ_BURN: o->actuation = AMIGO_SEQ_ACT_HOP_BURN; o->target = AMIGO_SEQ_TGT_LAUNCH; break;
+    case AMIGO_SEQ_COAST:
+    case AMIGO_SEQ_TOUCHDOWN: o->actuation = AMIGO_SEQ_ACT_ATTITUDE; o->target = AMIGO_SEQ_TGT_SITE; break;
+    case AMIGO_SEQ_UPRIGHT: o->actuation = AMIGO_SEQ_ACT_UPRIGHT; o->target = AMIGO_SEQ_TGT_SITE; break;
+    default: break;
+    }
+}
+
+/* condition held continuously for at least hold seconds (tracks s->t_cond_s) */
+static int held(amigo_seq_state *s, int cond, double t, double hold)
+{
+    if (!cond) { s->t_cond_s = NAN; return 0; }
+    if (isnan(s->t_cond_s)) s->t_cond_s = t;
+    return t - s->t_cond_s >= hold;
+}
+
+amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const amigo_seq_input *in,
+                            amigo_seq_output *out)
+{
+    if (p == NULL || s == NULL || in == NULL || out == NULL) return AMIGO_ERR_NULL;
+    if (!isfinite(in->t_s) || !isfinite(in->att_error_rad) || !isfinite(in->rate_radps) ||
+        !isfinite(in->speed_mps) || !isfinite(in->tilt_rad) || !isfinite(in->propellant_kg))
+        return AMIGO_ERR_NONFINITE;
+    if (in->rate_radps < 0.0 || in->speed_mps < 0.0 || in->tilt_rad < 0.0 || in->att_error_rad < 0.0 ||
+        in->propellant_kg < 0.0 || (s->started && in->t_s < s->t_last_s))
+        return AMIGO_ERR_RANGE;
+    amigo_seq_state n = *s;
+    if (!n.started) { n.started = 1; n.t_entry_s = in->t_s; }
+    n.t_last_s = in->t_s;
+    const double t = in->t_s, age = t - n.t_entry_s;
+    const int at_rest = in->in_contact && in->speed_mps <= p->rest_speed_mps && in->rate_radps <= p->rest_rate_radps;
+    const int low_prop = in->propellant_kg < p->propellant_reserve_kg;
+    amigo_seq_state_id to = n.id;
+    amigo_seq_reason why = AMIGO_SEQ_R_NONE;
+
+    switch (n.id) {
+    case AMIGO_SEQ_IDLE:
+        if (in->have_target && low_prop) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_LOW_PROPELLANT; }
+        else if (in->have_target) { to = AMIGO_SEQ_PLAN; why = AMIGO_SEQ_R_TARGET; }
+        else if (n.hops_done > 0) { to = AMIGO_SEQ_DONE; why = AMIGO_SEQ_R_NO_TARGET; }
+        break;
+    case AMIGO_SEQ_PLAN:
+        if (low_prop) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_LOW_PROPELLANT; }
+        else if (in->plan_failed) { to = AMIGO_SEQ_IDLE; why = AMIGO_SEQ_R_PLAN_FAILED; }
+        else if (in->plan_ready) { to = AMIGO_SEQ_ORIENT; why = AMIGO_SEQ_R_PLAN_READY; }
+        else if (age > p->plan_timeout_s) { to = AMIGO_SEQ_IDLE; why = AMIGO_SEQ_R_PLAN_TIMEOUT; }
+        break;
+    case AMIGO_SEQ_ORIENT:
+        if (low_prop) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_LOW_PROPELLANT; }
+        else if (held(&n, in->att_error_rad <= p->orient_tol_rad && in->rate_radps <= p->orient_rate_tol_radps, t,
+                      p->orient_hold_s)) { to = AMIGO_SEQ_BURN; why = AMIGO_SEQ_R_ORIENTED; }
+        else if (age > p->orient_timeout_s) { to = AMIGO_SEQ_IDLE; why = AMIGO_SEQ_R_ORIENT_TIMEOUT; }
+        break;
+    case AMIGO_SEQ_BURN:
+        if (in->burn_done) { to = AMIGO_SEQ_COAST; why = AMIGO_SEQ_R_BURN_DONE; }
+        else if (age > p->burn_timeout_s) { to = AMIGO_SEQ_COAST; why = AMIGO_SEQ_R_BURN_TIMEOUT; }
+        break;
+    case AMIGO_SEQ_COAST:
+        if (in->in_contact) { to = AMIGO_SEQ_TOUCHDOWN; why = AMIGO_SEQ_R_CONTACT; }
+        else if (age > p->coast_timeout_s) { to = AMIGO_SEQ_TOUCHDOWN; why = AMIGO_SEQ_R_COAST_TIMEOUT; }
+        break;
+    case AMIGO_SEQ_TOUCHDOWN:
+        if (!in->in_contact) { to = AMIGO_SEQ_COAST; why = AMIGO_SEQ_R_BOUNCE; n.bounces++; }
+        else if (at_rest) { to = AMIGO_SEQ_SETTLE; why = AMIGO_SEQ_R_AT_REST; }
+        break;
+    case AMIGO_SEQ_SETTLE:
+        if (!in->in_contact || in->speed_mps > 2.0 * p->rest_speed_mps || in->rate_radps > 2.0 * p->rest_rate_radps) {
+            to = AMIGO_SEQ_TOUCHDOWN; why = AMIGO_SEQ_R_MOVING;
+        } else if (age >= p->settle_hold_s) { /* any motion leaves SETTLE: the hold is the time in it */
+            if (in->tilt_rad <= p->tilt_max_rad) { to = AMIGO_SEQ_SCIENCE; why = AMIGO_SEQ_R_UPRIGHT_OK; }
+            else if (n.upright_attempts >= p->upright_max_attempts) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_UPRIGHT_FAILED; }
+            else { to = AMIGO_SEQ_UPRIGHT; why = AMIGO_SEQ_R_TIPPED; n.upright_attempts++; }
+        }
+        break;
+    case AMIGO_SEQ_UPRIGHT:
+        if (in->tilt_rad <= p->tilt_ok_rad && at_rest) { to = AMIGO_SEQ_SETTLE; why = AMIGO_SEQ_R_UPRIGHT_DONE; }
+        else if (age > p->upright_timeout_s) {
+            if (n.upright_attempts >= p->upright_max_attempts) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_UPRIGHT_FAILED; }
+            else { to = AMIGO_SEQ_UPRIGHT; why = AMIGO_SEQ_R_UPRIGHT_RETRY; n.upright_attempts++; }
+        }
+        break;
+    case AMIGO_SEQ_SCIENCE:
+        if (age >= p->science_dwell_s) { to = AMIGO_SEQ_IDLE; why = AMIGO_SEQ_R_DWELL_DONE; n.hops_done++; }
+        break;
+    default: /* DONE, FAULT: terminal */
+        break;
+    }
+
+    amigo_seq_output o;
+    memset(&o, 0, sizeof o);
+    if (why != AMIGO_SEQ_R_NONE) {
+        o.transitioned = 1;
+        o.event.t_s = t;
+        o.event.from = n.id;
+        o.event.to = to;
+        o.event.reason = why;
+        if (to == AMIGO_SEQ_COAST && n.id == AMIGO_SEQ_BURN) n.bounces = 0;
+        if (to == AMIGO_SEQ_IDLE) { n.upright_attempts = 0; n.bounces = 0; }
+        n.id = to;
+        n.t_entry_s = t;
+        n.t_cond_s = NAN;
+        n.n_transitions++;
+    }
+    outputs_for(n.id, &o);
+    *s = n;
+    *out = o;
+    return o.transitioned ? AMIGO_INFO_EVENT : AMIGO_OK;
+}

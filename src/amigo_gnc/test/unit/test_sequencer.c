@@ -1,0 +1,334 @@
+/* Tests of sequencer.h: the hop state machine. Reference: the transition table in sequencer.h.
+ * Each scenario drives the inputs step by step and checks the exact sequence of (from, to, reason)
+ * events and the outputs per state; timers are checked at their thresholds (one step before / at).
+ * No floating-point tolerances: the machine only compares inputs with thresholds. */
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "amigo_gnc/sequencer.h"
+
+typedef struct rec {
+    amigo_seq_event ev[64];
+    int n;
+} rec;
+
+static amigo_seq_input base_input(double t)
+{
+    amigo_seq_input in;
+    memset(&in, 0, sizeof in);
+    in.t_s = t;
+    in.att_error_rad = 1.0;
+    in.rate_radps = 0.01;
+    in.propellant_kg = 0.01;
+    return in;
+}
+
+static amigo_seq_output step(const amigo_seq_params *p, amigo_seq_state *s, const amigo_seq_input *in, rec *r)
+{
+    amigo_seq_output o;
+    amigo_status st = amigo_seq_step(p, s, in, &o);
+    ck_assert(st == AMIGO_OK || st == AMIGO_INFO_EVENT);
+    ck_assert_int_eq(st == AMIGO_INFO_EVENT, o.transitioned);
+    if (o.transitioned) {
+        ck_assert(r->n < 64);
+        r->ev[r->n++] = o.event;
+        ck_assert(o.event.t_s == in->t_s);
+    }
+    ck_assert_int_eq(o.state, s->id);
+    return o;
+}
+
+static void expect(const rec *r, int i, amigo_seq_state_id from, amigo_seq_state_id to, amigo_seq_reason why)
+{
+    ck_assert_msg(i < r->n, "missing event %d", i);
+    ck_assert_msg(r->ev[i].from == from && r->ev[i].to == to && r->ev[i].reason == why,
+                  "event %d: %s -> %s (%s), expected %s -> %s (%s)", i, amigo_seq_state_name(r->ev[i].from),
+                  amigo_seq_state_name(r->ev[i].to), amigo_seq_reason_name(r->ev[i].reason), amigo_seq_state_name(from),
+                  amigo_seq_state_name(to), amigo_seq_reason_name(why));
+}
+
+START_TEST(full_hop_with_bounce_tip_and_upright)
+{
+    amigo_seq_params p = amigo_seq_params_default();
+    amigo_seq_state s;
+    ck_assert_int_eq(amigo_seq_init(&p, &s), AMIGO_OK);
+    rec r = {.n = 0};
+    double t = 0.0;
+    amigo_seq_input in = base_input(t);
+    amigo_seq_output o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_IDLE); /* no target, no hop yet: stays idle */
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_OFF);
+    in.have_target = 1;
+    in.t_s = t += 1;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_PLAN);
+    in.plan_ready = 1;
+    in.t_s = t += 1;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_ORIENT);
+    ck_assert(o.actuation == AMIGO_SEQ_ACT_ATTITUDE && o.target == AMIGO_SEQ_TGT_LAUNCH);
+    /* oriented: must hold orient_hold_s */
+    in.att_error_rad = 0.01;
+    in.rate_radps = 1e-4;
+    double t_ok = t + 1;
+    for (in.t_s = t_ok; in.t_s < t_ok + p.orient_hold_s; in.t_s += 1.0) {
+        o = step(&p, &s, &in, &r);
+        ck_assert_int_eq(o.state, AMIGO_SEQ_ORIENT);
+    }
+    o = step(&p, &s, &in, &r); /* at exactly hold */
+    ck_assert_int_eq(o.state, AMIGO_SEQ_BURN);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_HOP_BURN);
+    t = in.t_s;
+    in.burn_done = 1;
+    in.t_s = t += 200;
+    o = step(&p, &s, &in, &r);
+    ck_assert(o.state == AMIGO_SEQ_COAST && o.target == AMIGO_SEQ_TGT_SITE && o.actuation == AMIGO_SEQ_ACT_ATTITUDE);
+    in.burn_done = 0;
+    in.plan_ready = 0;
+    in.have_target = 0;
+    in.in_contact = 1;
+    in.speed_mps = 0.03;
+    in.t_s = t += 800;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_TOUCHDOWN);
+    in.in_contact = 0; /* bounce */
+    in.t_s = t += 1;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_COAST);
+    ck_assert_int_eq(s.bounces, 1);
+    in.in_contact = 1;
+    in.t_s = t += 50;
+    step(&p, &s, &in, &r);
+    /* comes to rest tipped over */
+    in.speed_mps = 1e-4;
+    in.rate_radps = 1e-4;
+    in.tilt_rad = 1.5;
+    in.t_s = t += 10;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_SETTLE);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_OFF);
+    in.t_s = t += p.settle_hold_s - 1;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_SETTLE);
+    in.t_s = t += 1;
+    o = step(&p, &s, &in, &r); /* settle_hold_s after entering SETTLE */
+    ck_assert_int_eq(o.state, AMIGO_SEQ_UPRIGHT);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_UPRIGHT);
+    ck_assert_int_eq(s.upright_attempts, 1);
+    /* the manoeuvre works */
+    in.tilt_rad = 0.05;
+    in.t_s = t += 100;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_SETTLE);
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);
+    in.t_s = t += p.settle_hold_s;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_SCIENCE);
+    in.t_s = t += p.science_dwell_s;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_IDLE);
+    ck_assert_int_eq(s.hops_done, 1);
+    in.t_s = t += 1;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_DONE);
+    in.have_target = 1;
+    in.t_s = t += 1;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_DONE); /* terminal */
+
+    int i = 0;
+    expect(&r, i++, AMIGO_SEQ_IDLE, AMIGO_SEQ_PLAN, AMIGO_SEQ_R_TARGET);
+    expect(&r, i++, AMIGO_SEQ_PLAN, AMIGO_SEQ_ORIENT, AMIGO_SEQ_R_PLAN_READY);
+    expect(&r, i++, AMIGO_SEQ_ORIENT, AMIGO_SEQ_BURN, AMIGO_SEQ_R_ORIENTED);
+    expect(&r, i++, AMIGO_SEQ_BURN, AMIGO_SEQ_COAST, AMIGO_SEQ_R_BURN_DONE);
+    expect(&r, i++, AMIGO_SEQ_COAST, AMIGO_SEQ_TOUCHDOWN, AMIGO_SEQ_R_CONTACT);
+    expect(&r, i++, AMIGO_SEQ_TOUCHDOWN, AMIGO_SEQ_COAST, AMIGO_SEQ_R_BOUNCE);
+    expect(&r, i++, AMIGO_SEQ_COAST, AMIGO_SEQ_TOUCHDOWN, AMIGO_SEQ_R_CONTACT);
+    expect(&r, i++, AMIGO_SEQ_TOUCHDOWN, AMIGO_SEQ_SETTLE, AMIGO_SEQ_R_AT_REST);
+    expect(&r, i++, AMIGO_SEQ_SETTLE, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_R_TIPPED);
+    expect(&r, i++, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_SETTLE, AMIGO_SEQ_R_UPRIGHT_DONE);
+    expect(&r, i++, AMIGO_SEQ_SETTLE, AMIGO_SEQ_SCIENCE, AMIGO_SEQ_R_UPRIGHT_OK);
+    expect(&r, i++, AMIGO_SEQ_SCIENCE, AMIGO_SEQ_IDLE, AMIGO_SEQ_R_DWELL_DONE);
+    expect(&r, i++, AMIGO_SEQ_IDLE, AMIGO_SEQ_DONE, AMIGO_SEQ_R_NO_TARGET);
+    ck_assert_int_eq(r.n, i);
+    ck_assert_int_eq(s.n_transitions, i);
+    ck_assert_int_eq(amigo_seq_reset(&p, &s), AMIGO_OK);
+    ck_assert(s.id == AMIGO_SEQ_IDLE && s.hops_done == 0);
+}
+END_TEST
+
+START_TEST(failures_timeouts_and_retries)
+{
+    amigo_seq_params p = amigo_seq_params_default();
+    amigo_seq_state s;
+    rec r = {.n = 0};
+    amigo_seq_init(&p, &s);
+    double t = 0;
+    amigo_seq_input in = base_input(t);
+    in.have_target = 1;
+    step(&p, &s, &in, &r);                       /* idle -> plan */
+    in.plan_failed = 1;
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* plan -> idle (failed) */
+    in.plan_failed = 0;
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* idle -> plan */
+    in.t_s = t += p.plan_timeout_s;              /* at the timeout: not yet */
+    step(&p, &s, &in, &r);
+    ck_assert_int_eq(s.id, AMIGO_SEQ_PLAN);
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* plan -> idle (timeout) */
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* idle -> plan */
+    in.plan_ready = 1;
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* plan -> orient */
+    in.t_s = t += p.orient_timeout_s + 1;
+    step(&p, &s, &in, &r);                       /* orient -> idle (timeout) */
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* idle -> plan */
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* plan -> orient */
+    in.att_error_rad = 0.0;
+    in.rate_radps = 0.0;
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);
+    in.t_s = t += p.orient_hold_s;
+    step(&p, &s, &in, &r);                       /* orient -> burn */
+    in.t_s = t += p.burn_timeout_s + 1;
+    step(&p, &s, &in, &r);                       /* burn -> coast (timeout) */
+    in.t_s = t += p.coast_timeout_s + 1;
+    step(&p, &s, &in, &r);                       /* coast -> touchdown (timeout) */
+    in.in_contact = 1;
+    in.tilt_rad = 1.5;
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* touchdown -> settle */
+    in.speed_mps = 1.0;
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* settle -> touchdown (moving) */
+    in.speed_mps = 0.0;
+    in.t_s = t += 1;
+    step(&p, &s, &in, &r);                       /* touchdown -> settle */
+    in.t_s = t += p.settle_hold_s;
+    step(&p, &s, &in, &r);                       /* settle -> upright (attempt 1) */
+    for (int k = 2; k <= p.upright_max_attempts; ++k) {
+        in.t_s = t += p.upright_timeout_s + 1;
+        step(&p, &s, &in, &r);                   /* upright -> upright (retry) */
+        ck_assert_int_eq(s.upright_attempts, k);
+    }
+    in.t_s = t += p.upright_timeout_s + 1;
+    step(&p, &s, &in, &r);                       /* upright -> fault */
+    ck_assert_int_eq(s.id, AMIGO_SEQ_FAULT);
+    const amigo_seq_reason want[] = {
+        AMIGO_SEQ_R_TARGET, AMIGO_SEQ_R_PLAN_FAILED, AMIGO_SEQ_R_TARGET, AMIGO_SEQ_R_PLAN_TIMEOUT,
+        AMIGO_SEQ_R_TARGET, AMIGO_SEQ_R_PLAN_READY, AMIGO_SEQ_R_ORIENT_TIMEOUT, AMIGO_SEQ_R_TARGET,
+        AMIGO_SEQ_R_PLAN_READY, AMIGO_SEQ_R_ORIENTED, AMIGO_SEQ_R_BURN_TIMEOUT, AMIGO_SEQ_R_COAST_TIMEOUT,
+        AMIGO_SEQ_R_AT_REST, AMIGO_SEQ_R_MOVING, AMIGO_SEQ_R_AT_REST, AMIGO_SEQ_R_TIPPED,
+        AMIGO_SEQ_R_UPRIGHT_RETRY, AMIGO_SEQ_R_UPRIGHT_RETRY, AMIGO_SEQ_R_UPRIGHT_FAILED};
+    ck_assert_int_eq(r.n, (int)(sizeof want / sizeof want[0]));
+    for (int i = 0; i < r.n; ++i)
+        ck_assert_msg(r.ev[i].reason == want[i], "event %d: %s, expected %s", i, amigo_seq_reason_name(r.ev[i].reason),
+                      amigo_seq_reason_name(want[i]));
+    /* low propellant refuses a new hop */
+    amigo_seq_init(&p, &s);
+    r.n = 0;
+    in = base_input(0);
+    in.have_target = 1;
+    in.propellant_kg = 0.5 * p.propellant_reserve_kg;
+    step(&p, &s, &in, &r);
+    expect(&r, 0, AMIGO_SEQ_IDLE, AMIGO_SEQ_FAULT, AMIGO_SEQ_R_LOW_PROPELLANT);
+    /* and mid-orient */
+    amigo_seq_init(&p, &s);
+    r.n = 0;
+    in.propellant_kg = 0.01;
+    step(&p, &s, &in, &r);
+    in.plan_ready = 1;
+    in.t_s = 1;
+    step(&p, &s, &in, &r);
+    in.propellant_kg = 0.0;
+    in.t_s = 2;
+    step(&p, &s, &in, &r);
+    expect(&r, 2, AMIGO_SEQ_ORIENT, AMIGO_SEQ_FAULT, AMIGO_SEQ_R_LOW_PROPELLANT);
+}
+END_TEST
+
+START_TEST(names_params_and_negative_statuses)
+{
+    ck_assert_str_eq(amigo_seq_state_name(AMIGO_SEQ_UPRIGHT), "upright");
+    ck_assert_str_eq(amigo_seq_state_name((amigo_seq_state_id)99), "?");
+    ck_assert_str_eq(amigo_seq_reason_name(AMIGO_SEQ_R_LOW_PROPELLANT), "low_propellant");
+    ck_assert_str_eq(amigo_seq_reason_name((amigo_seq_reason)99), "?");
+    amigo_seq_params p = amigo_seq_params_default();
+    ck_assert_int_eq(amigo_seq_params_validate(&p), AMIGO_OK);
+    ck_assert_int_eq(amigo_seq_params_validate(NULL), AMIGO_ERR_NULL);
+    for (int c = 0; c < 10; ++c) {
+        amigo_seq_params q = amigo_seq_params_default();
+        switch (c) {
+        case 0: q.plan_timeout_s = 0; break;
+        case 1: q.orient_tol_rad = NAN; break;
+        case 2: q.orient_hold_s = -1; break;
+        case 3: q.tilt_max_rad = 4.0; break;
+        case 4: q.tilt_ok_rad = q.tilt_max_rad * 2; break;
+        case 5: q.upright_max_attempts = 0; break;
+        case 6: q.science_dwell_s = -1; break;
+        case 7: q.propellant_reserve_kg = -1; break;
+        case 8: q.rest_speed_mps = 0; break;
+        default: q.burn_timeout_s = INFINITY; break;
+        }
+        ck_assert_msg(amigo_seq_params_validate(&q) == AMIGO_ERR_PARAM, "case %d", c);
+        amigo_seq_state s;
+        ck_assert_int_eq(amigo_seq_init(&q, &s), AMIGO_ERR_PARAM);
+    }
+    amigo_seq_state s;
+    ck_assert_int_eq(amigo_seq_init(NULL, &s), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_init(&p, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_reset(&p, NULL), AMIGO_ERR_NULL);
+    amigo_seq_init(&p, &s);
+    amigo_seq_input in = base_input(10.0);
+    amigo_seq_output o;
+    ck_assert_int_eq(amigo_seq_step(&p, &s, &in, &o), AMIGO_OK);
+    amigo_seq_state s0 = s;
+    amigo_seq_output ref;
+    memset(&o, 0x11, sizeof o);
+    ref = o;
+    ck_assert_int_eq(amigo_seq_step(NULL, &s, &in, &o), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_step(&p, NULL, &in, &o), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_step(&p, &s, NULL, &o), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_step(&p, &s, &in, NULL), AMIGO_ERR_NULL);
+    amigo_seq_input b = in;
+    b.rate_radps = NAN;
+    ck_assert_int_eq(amigo_seq_step(&p, &s, &b, &o), AMIGO_ERR_NONFINITE);
+    b = in;
+    b.t_s = INFINITY;
+    ck_assert_int_eq(amigo_seq_step(&p, &s, &b, &o), AMIGO_ERR_NONFINITE);
+    b = in;
+    b.t_s = 9.0; /* backwards */
+    ck_assert_int_eq(amigo_seq_step(&p, &s, &b, &o), AMIGO_ERR_RANGE);
+    b = in;
+    b.speed_mps = -1.0;
+    ck_assert_int_eq(amigo_seq_step(&p, &s, &b, &o), AMIGO_ERR_RANGE);
+    b = in;
+    b.propellant_kg = -1.0;
+    ck_assert_int_eq(amigo_seq_step(&p, &s, &b, &o), AMIGO_ERR_RANGE);
+    ck_assert(memcmp(&s, &s0, sizeof s) == 0);
+    ck_assert(memcmp(&o, &ref, sizeof o) == 0);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *su = suite_create("sequencer");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, full_hop_with_bounce_tip_and_upright);
+    tcase_add_test(tc, failures_timeouts_and_retries);
+    tcase_add_test(tc, names_params_and_negative_statuses);
+    suite_add_tcase(su, tc);
+    SRunner *sr = srunner_create(su);
+    srunner_run_all(sr, CK_NORMAL);
+    int nf = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
