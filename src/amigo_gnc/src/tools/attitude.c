@@ -147,7 +147,12 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { usage(stdout); return 0; }
-        if (i + 1 >= argc) { fprintf(stderr, "amigo_attitude: '%s' needs a value (or unknown option); see --help\n", a); return 2; }
+        static const char *const known[] = {"--q0", "--w0", "--t-end", "--inertia", "--thrust", "--arms",
+                                            "--gains", "--dt", "--h", "--stuck", "--every"};
+        int is_known = 0;
+        for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k) is_known |= strcmp(a, known[k]) == 0;
+        if (!is_known) { fprintf(stderr, "amigo_attitude: unknown option '%s'; see --help\n", a); return 2; }
+        if (i + 1 >= argc) { fprintf(stderr, "amigo_attitude: '%s' needs a value; see --help\n", a); return 2; }
         const char *v = argv[++i];
         int n;
         if (strcmp(a, "--q0") == 0) {
