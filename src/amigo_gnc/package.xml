@@ -11,4 +11,8 @@
   <depend>roscpp</depend>
   <depend>amigo_msgs</depend>
   <depend>amigo_dynamics</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <test_depend>rosunit</test_depend>
 </package>

@@ -16,7 +16,7 @@ function(amigo_ros_target t)
   add_dependencies(${t} ${catkin_EXPORTED_TARGETS} amigo_msgs_generate_messages_cpp)
 endfunction()
 
-add_library(amigo_dynamics_ros_convert STATIC "${AMIGO_DYNAMICS_DIR}/src/ros/convert.cpp")
+add_library(amigo_dynamics_ros_convert STATIC "${AMIGO_DYNAMICS_DIR}/src/ros/dynamics_convert.cpp")
 amigo_ros_target(amigo_dynamics_ros_convert)
 target_link_libraries(amigo_dynamics_ros_convert PUBLIC ${catkin_LIBRARIES})
 

@@ -16,7 +16,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <tf2_ros/transform_broadcaster.h>
 
-#include "convert.h"
+#include "dynamics_convert.h"
 #include "shim_util.h"
 
 extern "C" {

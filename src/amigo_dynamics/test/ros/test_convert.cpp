@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "convert.h"
+#include "dynamics_convert.h"
 
 using namespace amigo_ros;
 

@@ -1,5 +1,5 @@
-// msg <-> struct converters of the dynamics node. See convert.h.
-#include "convert.h"
+// msg <-> struct converters of the dynamics node. See dynamics_convert.h.
+#include "dynamics_convert.h"
 
 #include <cmath>
 

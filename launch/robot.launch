@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- One robot's node set, in the namespace <robot>/ with TF prefix <robot>/ (the URDF is generated with
+     prefixed link names: urdf/gen_urdf.py - -prefix, since Debian's robot_state_publisher 1.15 has no
+     frame_prefix). The world (dynamics node) is launch/world.launch. Topics: docs/ros_api.md. -->
+<launch>
+  <arg name="robot" default="amigo_1"/>
+  <arg name="body" default="itokawa"/>
+  <group ns="$(arg robot)">
+    <param name="robot_description" command="python3 $(find amigo)/urdf/gen_urdf.py --prefix $(arg robot)/"/>
+    <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
+    <node name="actuator_bridge" pkg="amigo_gnc" type="actuator_bridge_node" required="true" output="screen">
+      <rosparam file="$(find amigo)/config/actuators.yaml" command="load"/>
+    </node>
+    <node name="attitude_controller" pkg="amigo_gnc" type="attitude_controller_node" required="true" output="screen">
+      <rosparam file="$(find amigo)/config/asmc.yaml" command="load"/>
+      <rosparam file="$(find amigo)/config/actuators.yaml" command="load" ns="actuators"/>
+      <rosparam file="$(find amigo)/config/attitude_controller.yaml" command="load"/>
+    </node>
+    <node name="hop_planner" pkg="amigo_gnc" type="hop_planner_node" output="screen">
+      <param name="body" value="$(arg body)"/>
+    </node>
+  </group>
+</launch>
