@@ -14,6 +14,7 @@
 #define AMIGO_DYNAMICS_ENV_H
 
 #include "amigo_dynamics/field.h"
+#include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/status.h"
 
 #ifdef __cplusplus
@@ -70,6 +71,18 @@ amigo_status amigo_env_deg2_validate(const amigo_env_deg2 *p);
 amigo_status amigo_env_deg2_eval(const void *ctx, const double r_PO_A_m[3], amigo_field_sample *out);
 /** @return the field {amigo_env_deg2_eval, p}. */
 amigo_field amigo_env_deg2_field(const amigo_env_deg2 *p);
+
+/**
+ * The degree-2 model of a constant-density mesh (the polyhedron fixes the coefficients: NOTES.md):
+ * coefficients from amigo_shape_degree2_compute(), CoM from amigo_shape_massprops_compute(), the
+ * central term included.
+ * @param s        validated mesh (metres)
+ * @param gm_m3s2  [m^3/s^2] > 0
+ * @param r_ref_m  [m] reference radius > 0
+ * @param out      the model (written only on success)
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE (gm or r_ref not finite > 0), the shape functions' failures
+ */
+amigo_status amigo_env_deg2_from_shape(const amigo_shape *s, double gm_m3s2, double r_ref_m, amigo_env_deg2 *out);
 
 /* ======================= the paper's C20/C22 disturbance (eqs 18-31) ======================= */
 

@@ -133,6 +133,30 @@ amigo_field amigo_env_deg2_field(const amigo_env_deg2 *p)
     return f;
 }
 
+amigo_status amigo_env_deg2_from_shape(const amigo_shape *s, double gm_m3s2, double r_ref_m, amigo_env_deg2 *out)
+{
+    if (s == NULL || out == NULL) return AMIGO_ERR_NULL;
+    if (!isfinite(gm_m3s2) || !(gm_m3s2 > 0.0) || !isfinite(r_ref_m) || !(r_ref_m > 0.0)) return AMIGO_ERR_RANGE;
+    amigo_shape_massprops mp;
+    amigo_status st = amigo_shape_massprops_compute(s, 1.0, &mp); /* the CoM does not depend on the density */
+    if (st < 0) return st;
+    amigo_shape_degree2 c;
+    st = amigo_shape_degree2_compute(s, r_ref_m, &c);
+    if (st < 0) return st;
+    amigo_env_deg2 d = amigo_env_deg2_default();
+    d.gm_m3s2 = gm_m3s2;
+    d.r_ref_m = r_ref_m;
+    d.C20 = c.C20;
+    d.C21 = c.C21;
+    d.S21 = c.S21;
+    d.C22 = c.C22;
+    d.S22 = c.S22;
+    amigo_v3_copy(d.r_CO_A_m, mp.com_PO_A_m);
+    d.include_central = 1;
+    *out = d;
+    return AMIGO_OK;
+}
+
 /* ======================= paper eqs 18 / 31 ======================= */
 
 amigo_env_paper_deg2 amigo_env_paper_deg2_default(void)

@@ -15,6 +15,11 @@
  *   masses of m rho x (H rho) (the same quantity, rounding only: 1e-12 relative), and against the full
  *   field sum m rho x g(r + rho) (exact torque; differs by the next multipole term, O(rho/r) = 1e-4
  *   relative here: bound 1e-3).
+ * - Degree-2 model of the Eros mesh (coefficients from amigo_shape_degree2_compute) against the exact
+ *   polyhedron far away: the residual U_poly - U_deg2 is the degree >= 3 part, so it must fall at
+ *   least as r^-4 (ratio >= 12 between 10 and 20 body radii; 16 for pure degree 3, 32 for degree 4;
+ *   wrong degree-2 coefficients leave an r^-3 residual: ratio 8), and at 20 radii it must be below
+ *   5 % of the size of the degree-2 part (its largest value over the test directions).
  * - Sun direction: rotation by -theta about z, closed form at 1e-15.
  * Every negative status is exercised.
  */
@@ -24,6 +29,8 @@
 #include <stdlib.h>
 
 #include "amigo_dynamics/env.h"
+#include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/vec.h"
 
 static double maxabs3(const double a[3]) { return fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2]))); }
@@ -296,6 +303,59 @@ START_TEST(gravity_gradient_vs_brute_force)
 }
 END_TEST
 
+/* ---------------- degree 2 of a mesh vs the polyhedron ---------------- */
+
+START_TEST(deg2_of_mesh_vs_polygrav_far_field)
+{
+    amigo_shape sh;
+    amigo_shape_load_opts lo = amigo_shape_load_opts_default();
+    amigo_errbuf eb = {{0}};
+    ck_assert_msg(amigo_shape_load(AMIGO_DATA_DIR "/shapes/eros_856v_1708f_km_basilisk.txt", &lo, &sh, &eb) >= 0, "%s", eb.msg);
+    const double GM = 4.46275472004e5, Rb = 17e3;
+    double rho;
+    ck_assert_int_eq(amigo_polygrav_density_for_gm(&sh, GM, &rho), AMIGO_OK);
+    amigo_polygrav *g = NULL;
+    ck_assert_int_eq(amigo_polygrav_create(&sh, rho, &g), AMIGO_OK);
+    amigo_env_deg2 d;
+    ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, GM, 16e3, &d), AMIGO_OK);
+    ck_assert(d.C22 > 0.0 && d.C20 < 0.0); /* an elongated body spinning about its short axis */
+    amigo_field fd = amigo_env_deg2_field(&d), fp = amigo_polygrav_field(g);
+    const double dirs[4][3] = {{1, 0, 0}, {0.3, 0.8, 0.52}, {-0.5, 0.5, -0.707}, {0.6, -0.6, 0.529}};
+    double res1[4], part2max = 0.0;
+    for (int k = 0; k < 4; ++k) {
+        double u[3] = {dirs[k][0], dirs[k][1], dirs[k][2]}, res[2], part2[2];
+        amigo_v3_normalize(u);
+        for (int j = 0; j < 2; ++j) {
+            double rr = (j == 0 ? 10.0 : 20.0) * Rb, x[3];
+            amigo_v3_axpy(x, d.r_CO_A_m, rr, u);
+            amigo_field_sample sp, sd;
+            ck_assert_int_eq(amigo_field_eval(&fp, x, &sp), AMIGO_OK);
+            ck_assert_int_eq(amigo_field_eval(&fd, x, &sd), AMIGO_OK);
+            res[j] = fabs(sp.U_m2ps2 - sd.U_m2ps2);
+            part2[j] = fabs(sd.U_m2ps2 - GM / rr);
+        }
+        double ratio = res[0] / res[1];
+        fprintf(stderr, "deg2 vs polygrav dir %d: residual %.3g -> %.3g (ratio %.1f), degree-2 part %.3g\n", k, res[0],
+                res[1], ratio, part2[1]);
+        ck_assert_msg(ratio >= 12.0, "residual ratio %g (dir %d)", ratio, k);
+        res1[k] = res[1];
+        part2max = fmax(part2max, part2[1]);
+    }
+    /* against the size of the degree-2 part (its maximum over the directions: one of them is near a
+       node of the degree-2 pattern) */
+    for (int k = 0; k < 4; ++k)
+        ck_assert_msg(res1[k] <= 0.05 * part2max, "residual %g vs degree-2 part %g (dir %d)", res1[k], part2max, k);
+    amigo_env_deg2 bad;
+    ck_assert_int_eq(amigo_env_deg2_from_shape(NULL, GM, 1.0, &bad), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, GM, 1.0, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, -1.0, 1.0, &bad), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, GM, NAN, &bad), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, GM, 0.0, &bad), AMIGO_ERR_RANGE);
+    amigo_polygrav_destroy(g);
+    amigo_shape_free(&sh);
+}
+END_TEST
+
 /* ---------------- Sun ---------------- */
 
 START_TEST(sun_direction_rotates)
@@ -475,6 +535,7 @@ int main(void)
     tcase_add_test(tc, paper_eq31_corrected_matches_fd_of_eq18);
     tcase_add_test(tc, srp_magnitude_direction_torque);
     tcase_add_test(tc, gravity_gradient_vs_brute_force);
+    tcase_add_test(tc, deg2_of_mesh_vs_polygrav_far_field);
     tcase_add_test(tc, sun_direction_rotates);
     tcase_add_test(tc, negatives);
     suite_add_tcase(s, tc);

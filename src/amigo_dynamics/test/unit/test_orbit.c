@@ -26,6 +26,10 @@
 
 #include "amigo_dynamics/env.h"
 #include "amigo_dynamics/orbit.h"
+#include "amigo_dynamics/bvh.h"
+#include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/shape.h"
+#include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
 
 /* An Eros-like point mass (GM of the 856-vertex model's body) with a CoM offset from the file origin. */
@@ -241,6 +245,155 @@ START_TEST(stm_matches_fd_of_flow)
             ck_assert_msg(fabs(col[i] - Phi[6 * i + j]) <= 1e-5 * blk[i / 3], "Phi[%d][%d] %g vs fd %g", i, j,
                           Phi[6 * i + j], col[i]);
     }
+}
+END_TEST
+
+/* ---------------- Eros: polyhedral gravity ---------------- */
+
+typedef struct {
+    amigo_shape s;
+    amigo_polygrav *g;
+    amigo_shape_massprops mp;
+} eros_model;
+
+static void eros_load(eros_model *e)
+{
+    amigo_shape_load_opts lo = amigo_shape_load_opts_default(); /* km, one-based */
+    amigo_errbuf eb = {{0}};
+    amigo_status st = amigo_shape_load(AMIGO_DATA_DIR "/shapes/eros_856v_1708f_km_basilisk.txt", &lo, &e->s, &eb);
+    ck_assert_msg(st >= 0, "eros: %s", eb.msg);
+    double rho;
+    ck_assert_int_eq(amigo_polygrav_density_for_gm(&e->s, GM, &rho), AMIGO_OK);
+    ck_assert_int_eq(amigo_shape_massprops_compute(&e->s, rho, &e->mp), AMIGO_OK);
+    ck_assert_int_eq(amigo_polygrav_create(&e->s, rho, &e->g), AMIGO_OK);
+}
+static void eros_free(eros_model *e)
+{
+    amigo_polygrav_destroy(e->g);
+    amigo_shape_free(&e->s);
+}
+static amigo_orbit_params eros_params(const eros_model *e)
+{
+    amigo_orbit_params p = amigo_orbit_params_default();
+    p.field = amigo_polygrav_field(e->g);
+    ck_assert_int_eq(amigo_orbit_spin_from_period(PERIOD, p.omega_AN_A_radps), AMIGO_OK);
+    amigo_v3_copy(p.r_CO_A_m, e->mp.com_PO_A_m);
+    return p;
+}
+
+/* Eros (856 vertices, 1708 faces, GM 4.46275472004e5, P 5.27 h): a 30 km near-circular, inclined
+ * orbit integrated in the rotating frame (CVODE Adams, rtol 1e-12) against the inertial RK4
+ * integration at h = 10 s (orbital period ~13.6 h: (n h)^4 ~ 2e-12, so RK4's global error is ~1e-9
+ * relative after a day). Bound 1e-7 of the radius = 3 mm at 30 km: a missing or wrong apparent force,
+ * a wrong spin axis point (CoM vs file origin) or a wrong rotation sense gives km. */
+START_TEST(rotating_frame_orbit_about_eros)
+{
+    eros_model e;
+    eros_load(&e);
+    amigo_orbit_params p = eros_params(&e);
+    const double *c = e.mp.com_PO_A_m;
+    double r0[3] = {c[0] + 3e4, c[1], c[2] + 2e3}, vc = sqrt(GM / 3e4), vi[3] = {0.0, vc * 0.97, vc * 0.2};
+    double rho[3], wxr[3], v0[3];
+    amigo_v3_sub(rho, r0, c);
+    amigo_v3_cross(wxr, p.omega_AN_A_radps, rho);
+    amigo_v3_sub(v0, vi, wxr);
+    double err = rotating_vs_inertial(&p, r0, v0, 86400.0, 10.0, 12);
+    fprintf(stderr, "Eros rotating vs inertial (1 d): %.3g relative\n", err);
+    ck_assert_msg(err <= 1e-7, "Eros rotating vs inertial: %g relative", err);
+    eros_free(&e);
+}
+END_TEST
+
+/* Jacobi integral over a 10 h ballistic arc in the polyhedral field of Eros (issue 4: <= 1e-10
+ * relative at tight tolerance). On this strongly perturbed retrograde arc at ~20-25 km CVODE Adams
+ * measured 6.5e-9 (rtol 1e-10), 2.0e-9 (1e-11), 9.3e-11 (1e-12), 9.7e-11 (1e-13), 8.9e-12 (1e-14):
+ * at 1e-12 the drift sits at the bound, too close for a robust test, so CVODE runs at rtol 1e-14
+ * (still above its roundoff floor). RK4, the paper's method, at h = 5 s measured 6.3e-12.
+ * Both must stay <= 1e-10. */
+static double eros_jacobi_drift(const amigo_orbit_params *p, const double *c, amigo_ode_method m, double tol_or_h)
+{
+    double r0[3] = {c[0] + 5e3, c[1] + 2.4e4, c[2] + 3e3}, vi[3] = {4.0, -0.84, 0.4}, rho[3], wxr[3], v0[3];
+    amigo_v3_sub(rho, r0, c);
+    amigo_v3_cross(wxr, p->omega_AN_A_radps, rho);
+    amigo_v3_sub(v0, vi, wxr);
+    amigo_orbit_prop_opts o = amigo_orbit_prop_opts_default();
+    o.method = m;
+    if (m == AMIGO_ODE_RK4) o.h_s = tol_or_h;
+    else o.rtol = tol_or_h;
+    o.atol = 1e-12;
+    amigo_orbit_prop *pr = NULL;
+    ck_assert_int_eq(amigo_orbit_prop_create(p, &o, &pr), AMIGO_OK);
+    ck_assert_int_eq(amigo_orbit_prop_reset(pr, 0.0, r0, v0), AMIGO_OK);
+    double C0, C, worst = 0.0, rmin = 1e30;
+    ck_assert_int_eq(amigo_orbit_jacobi(p, r0, v0, &C0), AMIGO_OK);
+    for (int k = 1; k <= 60; ++k) {
+        double r[3], v[3], t, d[3];
+        ck_assert_int_eq(amigo_orbit_prop_advance(pr, 600.0 * k, &t, r, v, NULL), AMIGO_OK);
+        ck_assert_int_eq(amigo_orbit_jacobi(p, r, v, &C), AMIGO_OK);
+        worst = fmax(worst, fabs(C - C0));
+        amigo_v3_sub(d, r, c);
+        rmin = fmin(rmin, amigo_v3_norm(d));
+    }
+    amigo_orbit_prop_destroy(pr);
+    ck_assert(rmin > 1.8e4); /* the arc stays clear of the body (Eros' long semi-axis ~17 km) */
+    return worst / fabs(C0);
+}
+
+START_TEST(jacobi_drift_eros_polyhedron_10h)
+{
+    eros_model e;
+    eros_load(&e);
+    amigo_orbit_params p = eros_params(&e);
+    double da = eros_jacobi_drift(&p, e.mp.com_PO_A_m, AMIGO_ODE_CVODE_ADAMS, 1e-14);
+    double dr = eros_jacobi_drift(&p, e.mp.com_PO_A_m, AMIGO_ODE_RK4, 5.0);
+    fprintf(stderr, "Jacobi drift (Eros polyhedron, 10 h): Adams rtol 1e-14 %.3g, RK4 h 5 s %.3g relative\n", da, dr);
+    ck_assert_msg(da <= 1e-10, "Adams Jacobi drift %g", da);
+    ck_assert_msg(dr <= 1e-10, "RK4 Jacobi drift %g", dr);
+    eros_free(&e);
+}
+END_TEST
+
+static amigo_status eros_altitude(const void *ctx, const double r[3], double *h)
+{
+    return amigo_surface_signed_distance((const amigo_bvh *)ctx, r, h);
+}
+
+/* Impact on the Eros mesh (signed distance from the BVH as the root function): released at rest in
+ * the rotating frame 2 km above the surface. Both methods stop on the surface (|altitude| <= 1e-6 m,
+ * the root located to a few ulp of time), moving inward, and agree on the impact time to 1e-3 s
+ * (RK4 h = 1 s over a ~1 h fall: global error ~1e-8 relative). */
+START_TEST(impact_on_eros_mesh)
+{
+    eros_model e;
+    eros_load(&e);
+    amigo_orbit_params p = eros_params(&e);
+    amigo_bvh *b = NULL;
+    ck_assert_int_eq(amigo_bvh_create(&e.s, &b), AMIGO_OK);
+    amigo_surface_point sp;
+    double probe[3] = {0.0, 0.0, 3e4};
+    ck_assert_int_eq(amigo_surface_closest(b, probe, &sp), AMIGO_OK);
+    double r0[3], v0[3] = {0, 0, 0}, t[2], r[3], v[3];
+    amigo_v3_axpy(r0, sp.p_PO_A_m, 2e3, sp.n_A);
+    for (int m = 0; m < 2; ++m) {
+        amigo_orbit_prop_opts o = amigo_orbit_prop_opts_default();
+        o.method = m == 0 ? AMIGO_ODE_CVODE_ADAMS : AMIGO_ODE_RK4;
+        o.h_s = m == 0 ? 0.0 : 1.0;
+        o.rtol = 1e-12;
+        o.atol = 1e-12;
+        o.altitude = eros_altitude;
+        o.altitude_ctx = b;
+        int imp = 0;
+        ck_assert_int_eq(amigo_orbit_propagate(&p, &o, 0.0, r0, v0, 1e6, &t[m], r, v, NULL, &imp), AMIGO_INFO_EVENT);
+        ck_assert_int_eq(imp, 1);
+        amigo_surface_point q;
+        ck_assert_int_eq(amigo_surface_closest(b, r, &q), AMIGO_OK);
+        ck_assert_msg(fabs(q.signed_distance_m) <= 1e-6, "altitude at impact %g", q.signed_distance_m);
+        ck_assert(amigo_v3_dot(v, q.n_A) < 0.0);
+    }
+    fprintf(stderr, "Eros impact time: CVODE %.9f s, RK4 %.9f s\n", t[0], t[1]);
+    ck_assert_double_eq_tol(t[0], t[1], 1e-3);
+    amigo_bvh_destroy(b);
+    eros_free(&e);
 }
 END_TEST
 
@@ -482,6 +635,9 @@ int main(void)
     tcase_add_test(tc, variational_matrix_matches_fd_of_accel);
     tcase_add_test(tc, stm_matches_fd_of_flow);
     tcase_add_test(tc, impact_on_sphere_closed_form);
+    tcase_add_test(tc, rotating_frame_orbit_about_eros);
+    tcase_add_test(tc, jacobi_drift_eros_polyhedron_10h);
+    tcase_add_test(tc, impact_on_eros_mesh);
     tcase_add_test(tc, negatives);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
