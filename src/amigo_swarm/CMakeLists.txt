@@ -4,6 +4,7 @@ project(amigo_swarm C CXX)
 # Inside the catkin workspace (catkin_make defines CATKIN_DEVEL_PREFIX) the roscpp shims are added.
 enable_testing()
 include(cmake/core.cmake)
+include(cmake/dds.cmake)
 
 if(DEFINED CATKIN_DEVEL_PREFIX)
   include(cmake/ros.cmake)
