@@ -5,6 +5,10 @@ get_filename_component(AMIGO_SWARM_DIR "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
 include("${AMIGO_SWARM_DIR}/../amigo_gnc/cmake/core.cmake")
 
 file(GLOB AMIGO_SWARM_CORE_SRC CONFIGURE_DEPENDS "${AMIGO_SWARM_DIR}/src/core/*.c")
+# MISSION engineer: scenarios + batch mission runner (src/mission), on libyaml (Debian libyaml-dev).
+file(GLOB AMIGO_SWARM_MISSION_SRC CONFIGURE_DEPENDS "${AMIGO_SWARM_DIR}/src/mission/*.c")
+list(APPEND AMIGO_SWARM_CORE_SRC ${AMIGO_SWARM_MISSION_SRC})
+pkg_check_modules(AMIGO_YAML REQUIRED IMPORTED_TARGET GLOBAL yaml-0.1)
 if(AMIGO_SWARM_CORE_SRC)
   add_library(amigo_swarm_core STATIC ${AMIGO_SWARM_CORE_SRC})
   amigo_core_options(amigo_swarm_core)
@@ -15,7 +19,7 @@ else() # no modules yet
   target_include_directories(amigo_swarm_core INTERFACE "${AMIGO_SWARM_DIR}/include")
   set(_amigo_swarm_link INTERFACE)
 endif()
-target_link_libraries(amigo_swarm_core ${_amigo_swarm_link} amigo_gnc_core)
+target_link_libraries(amigo_swarm_core ${_amigo_swarm_link} amigo_gnc_core PkgConfig::AMIGO_YAML)
 
 amigo_add_unit_tests(amigo_swarm amigo_swarm_core "${AMIGO_SWARM_DIR}/test/unit")
 amigo_add_tools(amigo_swarm amigo_swarm_core "${AMIGO_SWARM_DIR}/src/tools")
