@@ -115,7 +115,11 @@ int amigo_orbit_rhs_stm(double t, const double *y, double *ydot, void *user);
  */
 typedef amigo_status (*amigo_orbit_altitude_fn)(const void *ctx, const double r_PO_A_m[3], double *altitude_m);
 
-/** A sphere as a stand-in surface: ctx is const double[4] = {cx, cy, cz, radius} [m]; altitude = |r - c| - radius. */
+/**
+ * A sphere as a stand-in surface: ctx is const double[4] = {cx, cy, cz, radius} [m]; altitude = |r - c| - radius.
+ * (The field's Laplacian or an inside test tells inside from outside but is not continuous, so it
+ * cannot serve as a root function; without a BVH use this, e.g. the body's bounding or mean sphere.)
+ */
 amigo_status amigo_orbit_altitude_sphere(const void *ctx, const double r_PO_A_m[3], double *altitude_m);
 
 /** Propagator options. Start from amigo_orbit_prop_opts_default(). */

@@ -351,6 +351,8 @@ START_TEST(deg2_of_mesh_vs_polygrav_far_field)
     ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, -1.0, 1.0, &bad), AMIGO_ERR_RANGE);
     ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, GM, NAN, &bad), AMIGO_ERR_RANGE);
     ck_assert_int_eq(amigo_env_deg2_from_shape(&sh, GM, 0.0, &bad), AMIGO_ERR_RANGE);
+    amigo_shape empty = {0, 0, NULL, NULL};
+    ck_assert_int_lt(amigo_env_deg2_from_shape(&empty, GM, 1.0, &bad), 0); /* the shape functions' failure */
     amigo_polygrav_destroy(g);
     amigo_shape_free(&sh);
 }

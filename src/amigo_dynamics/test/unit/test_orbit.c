@@ -607,6 +607,13 @@ START_TEST(negatives)
     /* altitude callback failure */
     oo = o; oo.altitude = bad_alt;
     ck_assert_int_eq(amigo_orbit_propagate(&p, &oo, 0.0, r, v, 1e3, &t, rr, vv, NULL, NULL), AMIGO_ERR_INTEGRATOR);
+    /* RK4 evaluates the altitude at reset: a failing callback fails the reset */
+    oo = o; oo.altitude = bad_alt; oo.method = AMIGO_ODE_RK4; oo.h_s = 1.0;
+    ck_assert_int_eq(amigo_orbit_prop_create(&p, &oo, &pr), AMIGO_OK);
+    ck_assert_int_eq(amigo_orbit_prop_reset(pr, 0, r, v), AMIGO_ERR_INTEGRATOR);
+    ck_assert_int_eq(amigo_orbit_prop_advance(pr, 10.0, &t, rr, vv, NULL), AMIGO_ERR_STATE);
+    amigo_orbit_prop_destroy(pr);
+    ck_assert_int_eq(amigo_orbit_propagate(&p, &oo, 0.0, r, v, 1e3, &t, rr, vv, NULL, NULL), AMIGO_ERR_INTEGRATOR);
     /* propagate argument checks */
     ck_assert_int_eq(amigo_orbit_propagate(NULL, &o, 0, r, v, 1, &t, rr, vv, NULL, NULL), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_orbit_propagate(&p, NULL, 0, r, v, 1, &t, rr, vv, NULL, NULL), AMIGO_ERR_NULL);
