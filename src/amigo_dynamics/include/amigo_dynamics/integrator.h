@@ -28,6 +28,9 @@
  * length dt from the step's start): a dense re-step, 4th-order accurate like the steps themselves.
  * The returned state is on the far side of the crossing (g has changed sign or is 0), within
  * 4 eps max(|t|, |h|) of the root in time, so the next advance does not find the same crossing again.
+ * CVODE refuses to continue after a root when an event function is exactly 0 both at the root and a
+ * roundoff-sized step later (cancellation, e.g. |r| - R at |r| ~ 1e4 m); advance then restarts CVODE
+ * from the root state (CVodeReInit) and goes on.
  *
  * Projection: proj(t, y) is applied after every accepted RK4 step (e.g. quaternion renormalisation)
  * and to the y_out of every advance (all methods). CVODE's internal solution is not projected
@@ -38,7 +41,9 @@
  * AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_STATE (no reset yet, or the direction of integration
  * changed without a reset), AMIGO_ERR_CAPACITY (more than max_steps steps would be needed; RK4 checks
  * this before stepping, CVODE reports it as it happens and keeps its progress), AMIGO_ERR_INTEGRATOR
- * (CVODE failure, a right-hand side or root function returned < 0 (RK4: != 0), or a non-finite state).
+ * (CVODE failure, a right-hand side or root function returned < 0 (RK4: != 0), a non-finite derivative
+ * or state; after an unrecoverable right-hand side failure CVODE is refused further evaluations until
+ * the next reset, so that its fixed-point corrector cannot shrink the step indefinitely).
  * On failure y_out, t_reached and roots are untouched; the integrator's internal state is then the
  * last successfully reached one (RK4) or CVODE's (call reset before continuing).
  */
