@@ -55,11 +55,18 @@ static void usage(FILE *f)
             "  --data-dir DIR      data directory for named bodies (default %s)\n"
             "Exit status: 0 ok, 2 bad arguments, 1 failure while loading or propagating.\n",
 #ifdef HAVE_BODIES
-            " (itokawa, bennu, eros, itokawa_1622, bennu_1474)",
+            " (list below)",
 #else
             " (named bodies: not available in this build)",
 #endif
             AMIGO_DATA_DIR);
+#ifdef HAVE_BODIES
+    fprintf(f, "\nNamed bodies (GM, spin period):\n");
+    for (size_t i = 0; i < amigo_body_count(); ++i) {
+        const amigo_body_info *b = amigo_body_at(i);
+        fprintf(f, "  %-14s GM %.12g m^3/s^2, P %.7g h, %s\n", b->name, b->gm_m3s2, b->period_s / 3600.0, b->shape_file);
+    }
+#endif
 }
 
 static int bad(const char *fmt, const char *arg)
