@@ -9,12 +9,16 @@
  *   ill-conditioned there).
  * - unit sphere mesh: the analytic ray hit on the polyhedron is checked against brute force.
  * - frame: orthonormality and the definition (z = normal, x = pole projected), 1e-12.
+ * - Itokawa (bodies.h itokawa_1622, and the 49152-face Gaskell model on fewer points): brute-force
+ *   distance over every face (1e-9 m on ~300 m coordinates: a few ulp) and parity sign, as above.
  * Every negative status of every public function is exercised. */
 #include <check.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
 #include "body_meshes.h"
@@ -77,6 +81,41 @@ static int parity_inside(const amigo_shape *s, const double p[3], uint64_t *st)
     return votes >= 2;
 }
 
+static double brute_dist(const amigo_shape *sh, const double p[3])
+{
+    double ref = INFINITY;
+    for (size_t f = 0; f < sh->n_faces; ++f) {
+        const uint32_t *ix = &sh->faces[3 * f];
+        const double *A = &sh->v_PO_A_m[3 * ix[0]], *B = &sh->v_PO_A_m[3 * ix[1]], *C = &sh->v_PO_A_m[3 * ix[2]];
+        double e1[3], e2[3], n[3], ap[3], q[3];
+        amigo_v3_sub(e1, B, A);
+        amigo_v3_sub(e2, C, A);
+        amigo_v3_cross(n, e1, e2);
+        amigo_v3_normalize(n);
+        amigo_v3_sub(ap, p, A);
+        double h = amigo_v3_dot(ap, n);
+        amigo_v3_axpy(q, p, -h, n);
+        double dd = INFINITY;
+        const double *P[3] = {A, B, C};
+        int inside = 1;
+        for (int k = 0; k < 3; ++k) {
+            double e[3], pq[3], cr[3], m[3], w[3];
+            amigo_v3_sub(e, P[(k + 1) % 3], P[k]);
+            amigo_v3_sub(pq, q, P[k]);
+            amigo_v3_cross(cr, e, pq);
+            if (amigo_v3_dot(cr, n) < 0.0) inside = 0;
+            double t = amigo_v3_dot(pq, e) / amigo_v3_dot(e, e);
+            t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
+            amigo_v3_axpy(m, P[k], t, e);
+            amigo_v3_sub(w, p, m);
+            if (amigo_v3_norm(w) < dd) dd = amigo_v3_norm(w);
+        }
+        if (inside && fabs(h) < dd) dd = fabs(h);
+        if (dd < ref) ref = dd;
+    }
+    return ref;
+}
+
 START_TEST(box_signed_distance_near_edges_and_corners)
 {
     amigo_shape s;
@@ -128,39 +167,7 @@ START_TEST(bumpy_signed_distance_vs_parity)
             for (int k = 0; k < 3; ++k) p[k] *= 0.2 + 1.3 * body_rand(&st);
         amigo_surface_point sp;
         ck_assert_int_eq(amigo_surface_closest(b, p, &sp), AMIGO_OK);
-        double ref = INFINITY;
-        for (size_t f = 0; f < s.n_faces; ++f) {
-            const uint32_t *ix = &s.faces[3 * f];
-            const double *A = &s.v_PO_A_m[3 * ix[0]], *B = &s.v_PO_A_m[3 * ix[1]], *C = &s.v_PO_A_m[3 * ix[2]];
-            /* dense-free exact distance: min over plane (if inside) and the three segments */
-            double e1[3], e2[3], n[3], ap[3], q[3];
-            amigo_v3_sub(e1, B, A);
-            amigo_v3_sub(e2, C, A);
-            amigo_v3_cross(n, e1, e2);
-            amigo_v3_normalize(n);
-            amigo_v3_sub(ap, p, A);
-            double h = amigo_v3_dot(ap, n);
-            amigo_v3_axpy(q, p, -h, n);
-            double dd = INFINITY;
-            double m[3][3];
-            const double *P[3] = {A, B, C};
-            int inside = 1;
-            for (int k = 0; k < 3; ++k) {
-                double e[3], pq[3], cr[3];
-                amigo_v3_sub(e, P[(k + 1) % 3], P[k]);
-                amigo_v3_sub(pq, q, P[k]);
-                amigo_v3_cross(cr, e, pq);
-                if (amigo_v3_dot(cr, n) < 0.0) inside = 0;
-                double t = amigo_v3_dot(pq, e) / amigo_v3_dot(e, e);
-                t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
-                amigo_v3_axpy(m[k], P[k], t, e);
-                double w[3];
-                amigo_v3_sub(w, p, m[k]);
-                if (amigo_v3_norm(w) < dd) dd = amigo_v3_norm(w);
-            }
-            if (inside && fabs(h) < dd) dd = fabs(h);
-            if (dd < ref) ref = dd;
-        }
+        double ref = brute_dist(&s, p);
         ck_assert_msg(fabs(fabs(sp.signed_distance_m) - ref) <= 1e-12 * 10.0 + 1e-12, "i=%d |sd| %.17g ref %.17g", i,
                       fabs(sp.signed_distance_m), ref);
         if (ref > 1e-9) {
@@ -290,6 +297,54 @@ START_TEST(surface_frame_definition)
 }
 END_TEST
 
+static void itokawa_case(const char *name, int n_points, uint64_t seed)
+{
+    const amigo_body_info *bi = amigo_body_find(name);
+    ck_assert_ptr_nonnull(bi);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", AMIGO_DATA_DIR, bi->shape_file);
+    amigo_shape_load_opts o = amigo_shape_load_opts_default();
+    o.units = bi->units;
+    o.zero_based = bi->zero_based;
+    amigo_shape s;
+    amigo_errbuf eb = {{0}};
+    amigo_status st = amigo_shape_load(path, &o, &s, &eb);
+    ck_assert_msg(st >= 0, "%s: %s", path, eb.msg);
+    amigo_bvh *b = NULL;
+    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    uint64_t r = seed, r2 = seed + 1;
+    int n_in = 0, n_out = 0;
+    for (int i = 0; i < n_points; ++i) {
+        double p[3];
+        size_t v = (size_t)(body_rand(&r) * (double)s.n_vertices);
+        double spread = (i % 3 == 0) ? 200.0 : 10.0; /* near the surface, and anywhere around */
+        for (int k = 0; k < 3; ++k) p[k] = s.v_PO_A_m[3 * v + k] + spread * (body_rand(&r) - 0.5);
+        amigo_surface_point sp;
+        ck_assert_int_eq(amigo_surface_closest(b, p, &sp), AMIGO_OK);
+        double ref = brute_dist(&s, p);
+        ck_assert_msg(fabs(fabs(sp.signed_distance_m) - ref) <= 1e-9, "%s i=%d |sd| %.17g ref %.17g", name, i,
+                      fabs(sp.signed_distance_m), ref);
+        if (ref > 1e-6) {
+            int pin = parity_inside(&s, p, &r2);
+            ck_assert_msg(pin == (sp.signed_distance_m < 0.0), "%s i=%d sign: sd %.6g parity %d", name, i,
+                          sp.signed_distance_m, pin);
+            n_in += pin;
+            n_out += !pin;
+        }
+    }
+    ck_assert_int_gt(n_in, n_points / 10);
+    ck_assert_int_gt(n_out, n_points / 10);
+    amigo_bvh_destroy(b);
+    amigo_shape_free(&s);
+}
+
+START_TEST(itokawa_vs_brute_force)
+{
+    itokawa_case("itokawa_1622", 1500, 11);
+    itokawa_case("itokawa", 60, 13);
+}
+END_TEST
+
 START_TEST(negative_statuses)
 {
     amigo_shape s;
@@ -349,6 +404,7 @@ int main(void)
     tcase_add_test(tc, bumpy_signed_distance_vs_parity);
     tcase_add_test(tc, raycast_line_of_sight);
     tcase_add_test(tc, surface_frame_definition);
+    tcase_add_test(tc, itokawa_vs_brute_force);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
