@@ -452,6 +452,14 @@ static amigo_status push_face(const char *path, size_t line, const long long *ra
     return AMIGO_OK;
 }
 
+/** OBJ records that carry no geometry for us (normals, texture coordinates, groups, materials). */
+static int obj_other_record(const char *t, size_t len)
+{
+    return (len == 2 && (strncmp(t, "vn", 2) == 0 || strncmp(t, "vt", 2) == 0 || strncmp(t, "vp", 2) == 0)) ||
+           (len == 1 && (t[0] == 'o' || t[0] == 'g' || t[0] == 's' || t[0] == 'l' || t[0] == 'p')) ||
+           (len == 6 && (strncmp(t, "usemtl", 6) == 0 || strncmp(t, "mtllib", 6) == 0));
+}
+
 /** Is the line blank or a comment only? */
 static int blank_line(const char *s)
 {
@@ -479,7 +487,7 @@ static amigo_status parse_file(const char *path, FILE *fp, parsed *P, size_t *n_
         size_t len = 0;
         const char *t = next_tok(&s, &len);
         if (format == FMT_UNKNOWN) {
-            if (len == 1 && (t[0] == 'v' || t[0] == 'f')) {
+            if ((len == 1 && (t[0] == 'v' || t[0] == 'f')) || obj_other_record(t, len)) {
                 format = FMT_VF;
             } else {
                 /* bare header: exactly two non-negative integers */
@@ -513,9 +521,7 @@ static amigo_status parse_file(const char *path, FILE *fp, parsed *P, size_t *n_
                 st = read_tri(path, ln, &s, 0, P, raw, err);
                 if (st == AMIGO_OK) st = push_face(path, ln, raw, P, err);
                 if (st != AMIGO_OK) goto out;
-            } else if ((len == 2 && (strncmp(t, "vn", 2) == 0 || strncmp(t, "vt", 2) == 0 || strncmp(t, "vp", 2) == 0)) ||
-                       (len == 1 && (t[0] == 'o' || t[0] == 'g' || t[0] == 's' || t[0] == 'l' || t[0] == 'p')) ||
-                       (len == 6 && (strncmp(t, "usemtl", 6) == 0 || strncmp(t, "mtllib", 6) == 0))) {
+            } else if (obj_other_record(t, len)) {
                 continue; /* OBJ records that carry no geometry for us */
             } else {
                 st = amigo_errbuf_set(err, AMIGO_ERR_PARSE, "%s:%zu: unexpected record '%.*s' (expected 'v' or 'f')", path,
