@@ -1,0 +1,265 @@
+/* amigo hop: plan a hop route on a polyhedral asteroid (issue 5 item 5). See usage(). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "amigo_dynamics/bodies.h"
+#include "amigo_dynamics/bvh.h"
+#include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/shape.h"
+#include "amigo_dynamics/vec.h"
+#include "amigo_gnc/planner.h"
+
+#define MAX_POINTS 64
+#define MAX_LEGS 256
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: amigo hop --shape NAME|FILE [--units km|m] [--zero-based] [--gm GM --period-h P]\n"
+            "                 --from x,y,z --to x,y,z [--via x,y,z]... [--tof S] [options]\n"
+            "\n"
+            "Plans a hop route on a polyhedral asteroid in the rotating frame asteroid_fixed (the shape\n"
+            "file's coordinates, metres) and prints it as JSON on stdout. The launch is a finite burn of\n"
+            "all 8 nozzles along a direction held constant in asteroid_fixed, from rest on the surface.\n"
+            "Points off the surface are projected onto it (closest point); the projections are reported.\n"
+            "\n"
+            "  --shape NAME|FILE   a named body (itokawa, itokawa_16220, itokawa_1622, bennu, bennu_1474, eros,\n"
+            "                      eros_7790: brings its GM and spin) or a shape file (needs --gm and --period-h)\n"
+            "  --units km|m        unit of the file's coordinates (default km)\n"
+            "  --zero-based        face indices in the file start at 0\n"
+            "  --gm GM             [m^3/s^2] gravitational parameter (overrides the named body's)\n"
+            "  --period-h P        [h] spin period about +z (overrides the named body's)\n"
+            "  --from x,y,z        [m] start point\n"
+            "  --to x,y,z          [m] goal point\n"
+            "  --via x,y,z         [m] waypoint (repeatable, in order)\n"
+            "  --tof S             [s] impulsive time of flight of every hop (default: least propellant)\n"
+            "  --max-hop M         [m] longest single hop; longer legs are split (default 150)\n"
+            "  --thrust N          [N] total burn thrust (default 2.4e-4 = 8 x 30 uN)\n"
+            "  --mass KG           [kg] robot mass (default 1.055459)\n"
+            "  --isp S             [s] specific impulse (default 60, assumed)\n"
+            "  --cone-deg D        [deg] launch cone half-angle about the normal (default 60)\n"
+            "  --escape-frac F     [-] speed limit as a fraction of the local Jacobi escape speed (default 0.95)\n"
+            "  --exact             Newton on the exact field (slow) instead of the tube model\n"
+            "  --no-verify         skip the exact re-propagation check (landing from the model)\n"
+            "  --data-dir DIR      data directory for named bodies (default %s)\n"
+            "\n"
+            "Output: {\"body\":{\"name\",\"gm_m3s2\",\"period_h\"},\"legs\":[{\"launch_m\",\"target_m\",\"burn_dir\",\n"
+            "\"burn_s\",\"burn_end_position_m\",\"burn_end_velocity_mps\",\"tof_s\",\"landing_m\",\"landing_error_m\",\n"
+            "\"dv_mps\",\"propellant_kg\"}],\"total_dv_mps\",\"total_propellant_kg\",\"plan_wall_s\",\"points\"}\n"
+            "tof_s is the coast time from the burn end to the landing (what `amigo propagate --stop-on-impact`\n"
+            "from burn_end_position_m / burn_end_velocity_mps reproduces); \"points\" lists each input point and\n"
+            "its projection. Exit status: 0 ok, 1 the hop cannot be planned (unreachable, would escape, hits\n"
+            "terrain, no convergence), 2 bad input.\n",
+            amigo_body_data_dir());
+}
+
+static int bad(const char *msg, const char *arg)
+{
+    fprintf(stderr, "amigo hop: %s%s%s (see --help)\n", msg, arg ? ": " : "", arg ? arg : "");
+    return 2;
+}
+
+static int parse3(const char *s, double v[3])
+{
+    char *end;
+    for (int i = 0; i < 3; ++i) {
+        v[i] = strtod(s, &end);
+        if (end == s || !isfinite(v[i])) return -1;
+        s = end;
+        if (i < 2) {
+            if (*s != ',') return -1;
+            ++s;
+        }
+    }
+    return *s == '\0' ? 0 : -1;
+}
+
+static int parse1(const char *s, double *v)
+{
+    char *end;
+    *v = strtod(s, &end);
+    return (end == s || *end != '\0' || !isfinite(*v)) ? -1 : 0;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void pv(const char *k, const double v[3], const char *sep)
+{
+    printf("\"%s\":[%.9g,%.9g,%.9g]%s", k, v[0], v[1], v[2], sep);
+}
+
+static const char *why(amigo_status st)
+{
+    switch (st) {
+    case AMIGO_ERR_ESCAPE: return "the hop would escape the body (escape guard: speed above the allowed fraction of the local Jacobi escape speed)";
+    case AMIGO_ERR_TERRAIN: return "the trajectory hits the terrain before the target";
+    case AMIGO_ERR_UNREACHABLE: return "the target is unreachable under the constraints (launch cone, lift-off, burn time or propellant)";
+    case AMIGO_ERR_CONVERGENCE: return "the shooting did not converge";
+    default: return amigo_status_str(st);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *shape = NULL, *units = NULL, *data_dir = NULL;
+    int zero_based = 0, have_from = 0, have_to = 0, n_via = 0;
+    double gm = NAN, period_h = NAN, tof = 0.0, from[3], to[3], via[MAX_POINTS][3];
+    amigo_planner_params pp = amigo_planner_params_default();
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        }
+        if (strcmp(a, "--zero-based") == 0) { zero_based = 1; continue; }
+        if (strcmp(a, "--exact") == 0) { pp.fast = 0; continue; }
+        if (strcmp(a, "--no-verify") == 0) { pp.verify = 0; continue; }
+        if (i + 1 >= argc) return bad("missing value after", a);
+        const char *v = argv[++i];
+        double x;
+        if (strcmp(a, "--shape") == 0) shape = v;
+        else if (strcmp(a, "--units") == 0) units = v;
+        else if (strcmp(a, "--data-dir") == 0) data_dir = v;
+        else if (strcmp(a, "--from") == 0) { if (parse3(v, from)) return bad("--from needs x,y,z", v); have_from = 1; }
+        else if (strcmp(a, "--to") == 0) { if (parse3(v, to)) return bad("--to needs x,y,z", v); have_to = 1; }
+        else if (strcmp(a, "--via") == 0) {
+            if (n_via >= MAX_POINTS - 2) return bad("too many --via points", NULL);
+            if (parse3(v, via[n_via])) return bad("--via needs x,y,z", v);
+            ++n_via;
+        } else {
+            if (parse1(v, &x)) return bad("not a finite number", v);
+            if (strcmp(a, "--gm") == 0) gm = x;
+            else if (strcmp(a, "--period-h") == 0) period_h = x;
+            else if (strcmp(a, "--tof") == 0) tof = x;
+            else if (strcmp(a, "--max-hop") == 0) pp.max_hop_m = x;
+            else if (strcmp(a, "--thrust") == 0) pp.thrust_N = x;
+            else if (strcmp(a, "--mass") == 0) pp.mass_kg = x;
+            else if (strcmp(a, "--isp") == 0) pp.isp_s = x;
+            else if (strcmp(a, "--cone-deg") == 0) pp.cone_half_angle_rad = x * AMIGO_PI / 180.0;
+            else if (strcmp(a, "--escape-frac") == 0) pp.escape_speed_frac = x;
+            else return bad("unknown option", a);
+        }
+    }
+    if (shape == NULL) return bad("--shape is required", NULL);
+    if (!have_from || !have_to) return bad("--from and --to are required", NULL);
+    if (!(tof >= 0.0)) return bad("--tof must be > 0", NULL);
+    if (!isnan(gm) && !(gm > 0.0)) return bad("--gm must be > 0", NULL);
+    if (!isnan(period_h) && !(period_h > 0.0)) return bad("--period-h must be > 0", NULL);
+
+    amigo_shape_load_opts lo = amigo_shape_load_opts_default();
+    char path[4096];
+    const char *file = shape, *name = shape;
+    struct stat sb;
+    if (stat(shape, &sb) != 0) {
+        const amigo_body_info *b = amigo_body_find(shape);
+        if (b == NULL) {
+            fprintf(stderr, "amigo hop: --shape '%s' is neither a readable file nor a known body (see --help)\n", shape);
+            return 2;
+        }
+        if (amigo_body_shape_path(b, data_dir, path, sizeof path) != AMIGO_OK) return bad("data path too long", NULL);
+        file = path;
+        lo.units = b->units;
+        lo.zero_based = b->zero_based;
+        if (isnan(gm)) gm = b->gm_m3s2;
+        if (isnan(period_h)) period_h = b->period_s / 3600.0;
+    }
+    if (units != NULL) {
+        if (strcmp(units, "km") == 0) lo.units = AMIGO_SHAPE_UNITS_KM;
+        else if (strcmp(units, "m") == 0) lo.units = AMIGO_SHAPE_UNITS_M;
+        else return bad("--units must be km or m", units);
+    }
+    if (zero_based) lo.zero_based = 1;
+    if (isnan(gm) || isnan(period_h)) return bad("a shape file needs --gm GM and --period-h P", NULL);
+    pp.period_s = period_h * 3600.0;
+    if (amigo_planner_params_validate(&pp) != AMIGO_OK)
+        return bad("invalid planner parameter (thrust, mass, isp, cone in (0, 90) deg, escape-frac in (0, 1], max-hop > 0)", NULL);
+
+    amigo_shape s;
+    amigo_errbuf eb = {{0}};
+    amigo_status st = amigo_shape_load(file, &lo, &s, &eb);
+    if (st < 0) {
+        fprintf(stderr, "amigo hop: cannot load shape: %s (%s)\n", eb.msg[0] ? eb.msg : file, amigo_status_str(st));
+        return 2;
+    }
+    double density;
+    amigo_polygrav *g = NULL;
+    amigo_bvh *bvh = NULL;
+    amigo_planner *pl = NULL;
+    int rc = 1;
+    static amigo_planner_hop legs[MAX_LEGS];
+    double pts[3 * MAX_POINTS], proj[3 * MAX_POINTS];
+    size_t np = 0, nl = 0;
+    st = amigo_polygrav_density_for_gm(&s, gm, &density);
+    if (st == AMIGO_OK) st = amigo_polygrav_create(&s, density, &g);
+    if (st == AMIGO_OK) st = amigo_bvh_create(&s, &bvh);
+    if (st < 0) {
+        fprintf(stderr, "amigo hop: gravity / surface model: %s\n", amigo_status_str(st));
+        goto done;
+    }
+    double t0 = now_s();
+    st = amigo_planner_create(&pp, g, bvh, &pl);
+    if (st < 0) {
+        fprintf(stderr, "amigo hop: planner: %s\n", amigo_status_str(st));
+        goto done;
+    }
+    memcpy(pts, from, sizeof from);
+    np = 1;
+    for (int i = 0; i < n_via; ++i) memcpy(pts + 3 * np++, via[i], 3 * sizeof(double));
+    memcpy(pts + 3 * np++, to, sizeof to);
+    int failed = -1;
+    st = amigo_planner_route(pl, np, pts, tof, proj, MAX_LEGS, legs, &nl, &failed);
+    double wall = now_s() - t0;
+    if (st < 0) {
+        if (st == AMIGO_ERR_CAPACITY)
+            fprintf(stderr, "amigo hop: the route needs more than %d hops (raise --max-hop)\n", MAX_LEGS);
+        else if (st == AMIGO_ERR_RANGE)
+            fprintf(stderr, "amigo hop: two consecutive points project onto the same surface point\n");
+        else
+            fprintf(stderr, "amigo hop: hop %d cannot be planned: %s (%s)\n", failed, why(st), amigo_status_str(st));
+        rc = 1;
+        goto done;
+    }
+    double tdv = 0.0, tprop = 0.0;
+    printf("{\"body\":{\"name\":\"%s\",\"gm_m3s2\":%.9g,\"period_h\":%.9g},\"legs\":[", name, gm, period_h);
+    for (size_t k = 0; k < nl; ++k) {
+        const amigo_planner_hop *h = &legs[k];
+        printf("%s{", k ? "," : "");
+        pv("launch_m", h->launch_A_m, ",");
+        pv("target_m", h->target_A_m, ",");
+        pv("burn_dir", h->burn_dir_A, ",");
+        printf("\"burn_s\":%.9g,", h->burn_s);
+        printf("\"burn_end_position_m\":[%.17g,%.17g,%.17g],", h->burn_end_r_A_m[0], h->burn_end_r_A_m[1],
+               h->burn_end_r_A_m[2]);
+        printf("\"burn_end_velocity_mps\":[%.17g,%.17g,%.17g],", h->burn_end_v_A_mps[0], h->burn_end_v_A_mps[1],
+               h->burn_end_v_A_mps[2]);
+        printf("\"tof_s\":%.9g,", h->tof_s);
+        pv("landing_m", h->landing_A_m, ",");
+        printf("\"landing_error_m\":%.6g,\"dv_mps\":%.9g,\"propellant_kg\":%.9g}", h->landing_error_m, h->dv_mps,
+               h->propellant_kg);
+        tdv += h->dv_mps;
+        tprop += h->propellant_kg;
+    }
+    printf("],\"total_dv_mps\":%.9g,\"total_propellant_kg\":%.9g,\"plan_wall_s\":%.4g,\"points\":[", tdv, tprop, wall);
+    for (size_t i = 0; i < np; ++i) {
+        printf("%s{", i ? "," : "");
+        pv("input_m", pts + 3 * i, ",");
+        pv("projected_m", proj + 3 * i, "}");
+    }
+    printf("]}\n");
+    rc = 0;
+done:
+    amigo_planner_destroy(pl);
+    amigo_bvh_destroy(bvh);
+    amigo_polygrav_destroy(g);
+    amigo_shape_free(&s);
+    return rc;
+}
