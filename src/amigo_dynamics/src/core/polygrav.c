@@ -60,6 +60,7 @@ void amigo_polygrav_destroy(amigo_polygrav *g)
         for (size_t i = 0; i < g->n_ws; ++i) free(g->ws[i]);
     free(g->ws);
     free(g->ws_busy);
+    free(g->soa_block);
     free(g->v);
     free(g->faces);
     free(g->edges);
@@ -173,6 +174,40 @@ amigo_status amigo_polygrav_create_ex(const amigo_shape *s, double density_kgm3,
     free(he);
     he = NULL;
 
+    /* structure-of-arrays copies (one-point SIMD kernel) */
+    g->nv4 = (nv + 3) / 4 * 4;
+    g->nf4 = (nf + 3) / 4 * 4;
+    g->ne4 = (g->ne + 3) / 4 * 4;
+    {
+        size_t bytes = (3 * g->nv4 + 9 * g->nf4 + 7 * g->ne4) * sizeof(double) + (3 * g->nf4 + 2 * g->ne4) * sizeof(uint32_t);
+        bytes = (bytes + 64 + 63) / 64 * 64;
+        g->soa_block = aligned_alloc(64, bytes);
+        if (g->soa_block == NULL) { st = AMIGO_ERR_NOMEM; goto fail; }
+        memset(g->soa_block, 0, bytes);
+        double *d = g->soa_block;
+        for (int j = 0; j < 3; ++j) { g->sv[j] = d; d += g->nv4; }
+        for (int j = 0; j < 3; ++j) { g->sfn[j] = d; d += g->nf4; }
+        for (int j = 0; j < 6; ++j) { g->sfF[j] = d; d += g->nf4; }
+        g->selen = d; d += g->ne4;
+        for (int j = 0; j < 6; ++j) { g->seE[j] = d; d += g->ne4; }
+        uint32_t *u = (uint32_t *)d;
+        for (int j = 0; j < 3; ++j) { g->sf[j] = u; u += g->nf4; }
+        g->sea = u; u += g->ne4;
+        g->seb = u;
+        for (size_t i = 0; i < nv; ++i)
+            for (int j = 0; j < 3; ++j) g->sv[j][i] = g->v[3 * i + j];
+        for (size_t k = 0; k < nf; ++k) {
+            for (int j = 0; j < 3; ++j) { g->sf[j][k] = g->faces[k].v[j]; g->sfn[j][k] = g->faces[k].n[j]; }
+            for (int j = 0; j < 6; ++j) g->sfF[j][k] = g->faces[k].F[j];
+        }
+        for (size_t e = 0; e < g->ne; ++e) {
+            g->sea[e] = g->edges[e].a;
+            g->seb[e] = g->edges[e].b;
+            g->selen[e] = g->edges[e].len;
+            for (int j = 0; j < 6; ++j) g->seE[j][e] = g->edges[e].E[j];
+        }
+    }
+
     /* kernel and workspaces */
     g->use_avx2 = (o.kernel != AMIGO_POLYGRAV_KERNEL_SCALAR) && amigo_polygrav_avx2_available();
     g->max_threads = o.max_threads > 0 ? o.max_threads : online_cores();
@@ -181,7 +216,7 @@ amigo_status amigo_polygrav_create_ex(const amigo_shape *s, double density_kgm3,
         g->ws = calloc(g->n_ws, sizeof *g->ws);
         g->ws_busy = malloc(g->n_ws * sizeof *g->ws_busy);
         if (g->ws == NULL || g->ws_busy == NULL) { st = AMIGO_ERR_NOMEM; goto fail; }
-        size_t bytes = PG_WS_STRIDE * nv * sizeof(double);
+        size_t bytes = PG_WS_STRIDE * g->nv4 * sizeof(double);
         bytes = (bytes + 63) / 64 * 64;
         for (size_t i = 0; i < g->n_ws; ++i) {
             g->ws[i] = aligned_alloc(64, bytes);
@@ -336,8 +371,12 @@ amigo_status amigo_polygrav_eval(const amigo_polygrav *g, const double r_PO_A_m[
     if (!amigo_v3_isfinite(r_PO_A_m)) return AMIGO_ERR_NONFINITE;
     size_t slot = 0;
     double *ws = g->use_avx2 ? ws_acquire(g, &slot) : NULL;
-    eval_chunk(g, 1, r_PO_A_m, out, ws);
-    if (ws != NULL) ws_release(g, slot);
+    if (ws != NULL) {
+        amigo_polygrav_kernel1_avx2(g, r_PO_A_m, ws, out);
+        ws_release(g, slot);
+    } else {
+        eval_ref(g, r_PO_A_m, out);
+    }
     return AMIGO_OK;
 }
 

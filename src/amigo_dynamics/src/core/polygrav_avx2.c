@@ -145,6 +145,79 @@ static inline __m256d pg_atan2(__m256d y, __m256d x)
     return _mm256_or_pd(a, _mm256_and_pd(y, signmask)); /* sign of y */
 }
 
+/** L_e of four (edge, point) pairs from the vertex offsets and norms (see edge_L() in polygrav.c). */
+static inline __m256d pg_edge_L(__m256d x1, __m256d y1, __m256d z1, __m256d R1, __m256d x2, __m256d y2, __m256d z2,
+                                __m256d R2, __m256d len)
+{
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
+    const __m256d tol = _mm256_set1_pd(PG_ON_TOL), satmax = _mm256_set1_pd(PG_ATANH_MAX);
+    __m256d sum = _mm256_add_pd(R1, R2);
+    __m256d a = _mm256_add_pd(sum, len);
+    __m256d b = _mm256_sub_pd(sum, len);
+    /* far from the edge: L = 2 atanh(len / (r1 + r2)), accurate when L is small. A lane that
+     * projects inside the edge (r1.r2 < 0) has len/(r1+r2) > 1/sqrt2, so it is never on this path. */
+    __m256d sat = _mm256_div_pd(len, sum);
+    __m256d big = _mm256_cmp_pd(sat, satmax, _CMP_GT_OQ);
+    __m256d L = pg_2atanh(_mm256_min_pd(sat, satmax));
+    if (_mm256_movemask_pd(big)) {
+        __m256d on = _mm256_cmp_pd(b, _mm256_mul_pd(tol, a), _CMP_LE_OQ);
+        __m256d dot = _mm256_fmadd_pd(z1, z2, _mm256_fmadd_pd(y1, y2, _mm256_mul_pd(x1, x2)));
+        __m256d neg = _mm256_cmp_pd(dot, zero, _CMP_LT_OQ);
+        __m256d num = a, den = b;
+        if (_mm256_movemask_pd(neg)) {
+            /* some lane projects inside the edge: r1 + r2 - e = 2|r1 x r2|^2 / ((R1R2 - r1.r2)(r1 + r2 + e)) */
+            __m256d cx = _mm256_fmsub_pd(y1, z2, _mm256_mul_pd(z1, y2));
+            __m256d cy = _mm256_fmsub_pd(z1, x2, _mm256_mul_pd(x1, z2));
+            __m256d cz = _mm256_fmsub_pd(x1, y2, _mm256_mul_pd(y1, x2));
+            __m256d c2 = _mm256_fmadd_pd(cz, cz, _mm256_fmadd_pd(cy, cy, _mm256_mul_pd(cx, cx)));
+            __m256d R12 = _mm256_mul_pd(R1, R2);
+            __m256d t = _mm256_mul_pd(tol, R12);
+            __m256d on_c = _mm256_cmp_pd(c2, _mm256_mul_pd(t, t), _CMP_LE_OQ);
+            __m256d num_c = _mm256_mul_pd(_mm256_mul_pd(a, a), _mm256_sub_pd(R12, dot));
+            __m256d den_c = _mm256_mul_pd(two, c2);
+            num = _mm256_blendv_pd(num, num_c, neg);
+            den = _mm256_blendv_pd(den, den_c, neg);
+            on = _mm256_blendv_pd(on, on_c, neg);
+        }
+        num = _mm256_blendv_pd(num, one, on);
+        den = _mm256_blendv_pd(den, one, on);
+        L = _mm256_blendv_pd(L, pg_log_ratio(num, den), big);
+        L = _mm256_andnot_pd(on, L);
+    }
+    return L;
+}
+
+/** Signed solid angle w_f of four (face, point) pairs (see face_omega() in polygrav.c). */
+static inline __m256d pg_face_w(__m256d x1, __m256d y1, __m256d z1, __m256d R1, __m256d x2, __m256d y2, __m256d z2,
+                                __m256d R2, __m256d x3, __m256d y3, __m256d z3, __m256d R3)
+{
+    const __m256d zero = _mm256_setzero_pd(), two = _mm256_set1_pd(2.0), tol = _mm256_set1_pd(PG_ON_TOL);
+    const __m256d absmask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+    const __m256d tan8 = _mm256_set1_pd(0.41421356237309504880); /* tan(pi/8) */
+    __m256d cx = _mm256_fmsub_pd(y2, z3, _mm256_mul_pd(z2, y3));
+    __m256d cy = _mm256_fmsub_pd(z2, x3, _mm256_mul_pd(x2, z3));
+    __m256d cz = _mm256_fmsub_pd(x2, y3, _mm256_mul_pd(y2, x3));
+    __m256d N = _mm256_fmadd_pd(z1, cz, _mm256_fmadd_pd(y1, cy, _mm256_mul_pd(x1, cx)));
+    __m256d d23 = _mm256_fmadd_pd(z2, z3, _mm256_fmadd_pd(y2, y3, _mm256_mul_pd(x2, x3)));
+    __m256d d31 = _mm256_fmadd_pd(z3, z1, _mm256_fmadd_pd(y3, y1, _mm256_mul_pd(x3, x1)));
+    __m256d d12 = _mm256_fmadd_pd(z1, z2, _mm256_fmadd_pd(y1, y2, _mm256_mul_pd(x1, x2)));
+    __m256d Pr = _mm256_mul_pd(_mm256_mul_pd(R1, R2), R3);
+    __m256d D = _mm256_fmadd_pd(R3, d12, _mm256_fmadd_pd(R2, d31, _mm256_fmadd_pd(R1, d23, Pr)));
+    /* most faces subtend a small solid angle: D > 0 and |N| < tan(pi/8) D, atan2 = atan(N/D) */
+    __m256d aN = _mm256_and_pd(N, absmask);
+    __m256d small = _mm256_cmp_pd(aN, _mm256_mul_pd(tan8, D), _CMP_LT_OQ); /* false for D <= 0 */
+    __m256d w;
+    if (_mm256_movemask_pd(small) == 0xf) {
+        w = _mm256_mul_pd(two, pg_atan_small(_mm256_div_pd(N, D)));
+    } else {
+        w = _mm256_mul_pd(two, pg_atan2(N, D));
+        __m256d onf = _mm256_and_pd(_mm256_cmp_pd(D, zero, _CMP_LT_OQ),
+                                    _mm256_cmp_pd(aN, _mm256_mul_pd(tol, Pr), _CMP_LE_OQ));
+        w = _mm256_andnot_pd(onf, w);
+    }
+    return w;
+}
+
 int amigo_polygrav_avx2_math_check(double *max_rel_log, double *max_rel_atan2)
 {
     if (!amigo_polygrav_avx2_available()) return 0;
@@ -192,12 +265,6 @@ void amigo_polygrav_kernel4_avx2(const struct amigo_polygrav *g, const double *P
     const __m256d py = _mm256_setr_pd(P4[1], P4[4], P4[7], P4[10]);
     const __m256d pz = _mm256_setr_pd(P4[2], P4[5], P4[8], P4[11]);
     const __m256d zero = _mm256_setzero_pd();
-    const __m256d one = _mm256_set1_pd(1.0);
-    const __m256d two = _mm256_set1_pd(2.0);
-    const __m256d tol = _mm256_set1_pd(PG_ON_TOL);
-    const __m256d absmask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
-    const __m256d satmax = _mm256_set1_pd(PG_ATANH_MAX);
-    const __m256d tan8 = _mm256_set1_pd(0.41421356237309504880); /* tan(pi/8) */
 
     /* 1. vertex pass */
     const double *v = g->v;
@@ -222,40 +289,7 @@ void amigo_polygrav_kernel4_avx2(const struct amigo_polygrav *g, const double *P
         const double *wa = ws + PG_WS_STRIDE * E->a, *wb = ws + PG_WS_STRIDE * E->b;
         __m256d x1 = _mm256_load_pd(wa), y1 = _mm256_load_pd(wa + 4), z1 = _mm256_load_pd(wa + 8), R1 = _mm256_load_pd(wa + 12);
         __m256d x2 = _mm256_load_pd(wb), y2 = _mm256_load_pd(wb + 4), z2 = _mm256_load_pd(wb + 8), R2 = _mm256_load_pd(wb + 12);
-        __m256d len = BC(&E->len);
-        __m256d sum = _mm256_add_pd(R1, R2);
-        __m256d a = _mm256_add_pd(sum, len);
-        __m256d b = _mm256_sub_pd(sum, len);
-        /* far from the edge: L = 2 atanh(len / (r1 + r2)), accurate when L is small. A lane that
-         * projects inside the edge (r1.r2 < 0) has len/(r1+r2) > 1/sqrt2, so it is never on this path. */
-        __m256d sat = _mm256_div_pd(len, sum);
-        __m256d big = _mm256_cmp_pd(sat, satmax, _CMP_GT_OQ);
-        __m256d L = pg_2atanh(_mm256_min_pd(sat, satmax));
-        if (_mm256_movemask_pd(big)) {
-            __m256d on = _mm256_cmp_pd(b, _mm256_mul_pd(tol, a), _CMP_LE_OQ);
-            __m256d dot = _mm256_fmadd_pd(z1, z2, _mm256_fmadd_pd(y1, y2, _mm256_mul_pd(x1, x2)));
-            __m256d neg = _mm256_cmp_pd(dot, zero, _CMP_LT_OQ);
-            __m256d num = a, den = b;
-            if (_mm256_movemask_pd(neg)) {
-                /* some lane projects inside the edge: r1 + r2 - e = 2|r1 x r2|^2 / ((R1R2 - r1.r2)(r1 + r2 + e)) */
-                __m256d cx = _mm256_fmsub_pd(y1, z2, _mm256_mul_pd(z1, y2));
-                __m256d cy = _mm256_fmsub_pd(z1, x2, _mm256_mul_pd(x1, z2));
-                __m256d cz = _mm256_fmsub_pd(x1, y2, _mm256_mul_pd(y1, x2));
-                __m256d c2 = _mm256_fmadd_pd(cz, cz, _mm256_fmadd_pd(cy, cy, _mm256_mul_pd(cx, cx)));
-                __m256d R12 = _mm256_mul_pd(R1, R2);
-                __m256d t = _mm256_mul_pd(tol, R12);
-                __m256d on_c = _mm256_cmp_pd(c2, _mm256_mul_pd(t, t), _CMP_LE_OQ);
-                __m256d num_c = _mm256_mul_pd(_mm256_mul_pd(a, a), _mm256_sub_pd(R12, dot));
-                __m256d den_c = _mm256_mul_pd(two, c2);
-                num = _mm256_blendv_pd(num, num_c, neg);
-                den = _mm256_blendv_pd(den, den_c, neg);
-                on = _mm256_blendv_pd(on, on_c, neg);
-            }
-            num = _mm256_blendv_pd(num, one, on);
-            den = _mm256_blendv_pd(den, one, on);
-            L = _mm256_blendv_pd(L, pg_log_ratio(num, den), big);
-            L = _mm256_andnot_pd(on, L);
-        }
+        __m256d L = pg_edge_L(x1, y1, z1, R1, x2, y2, z2, R2, BC(&E->len));
         __m256d E0 = BC(&E->E[0]), E1 = BC(&E->E[1]), E2 = BC(&E->E[2]);
         __m256d E3 = BC(&E->E[3]), E4 = BC(&E->E[4]), E5 = BC(&E->E[5]);
         __m256d Erx = _mm256_fmadd_pd(E2, z1, _mm256_fmadd_pd(E1, y1, _mm256_mul_pd(E0, x1)));
@@ -283,27 +317,7 @@ void amigo_polygrav_kernel4_avx2(const struct amigo_polygrav *g, const double *P
         __m256d x1 = _mm256_load_pd(w1), y1 = _mm256_load_pd(w1 + 4), z1 = _mm256_load_pd(w1 + 8), R1 = _mm256_load_pd(w1 + 12);
         __m256d x2 = _mm256_load_pd(w2), y2 = _mm256_load_pd(w2 + 4), z2 = _mm256_load_pd(w2 + 8), R2 = _mm256_load_pd(w2 + 12);
         __m256d x3 = _mm256_load_pd(w3), y3 = _mm256_load_pd(w3 + 4), z3 = _mm256_load_pd(w3 + 8), R3 = _mm256_load_pd(w3 + 12);
-        __m256d cx = _mm256_fmsub_pd(y2, z3, _mm256_mul_pd(z2, y3));
-        __m256d cy = _mm256_fmsub_pd(z2, x3, _mm256_mul_pd(x2, z3));
-        __m256d cz = _mm256_fmsub_pd(x2, y3, _mm256_mul_pd(y2, x3));
-        __m256d N = _mm256_fmadd_pd(z1, cz, _mm256_fmadd_pd(y1, cy, _mm256_mul_pd(x1, cx)));
-        __m256d d23 = _mm256_fmadd_pd(z2, z3, _mm256_fmadd_pd(y2, y3, _mm256_mul_pd(x2, x3)));
-        __m256d d31 = _mm256_fmadd_pd(z3, z1, _mm256_fmadd_pd(y3, y1, _mm256_mul_pd(x3, x1)));
-        __m256d d12 = _mm256_fmadd_pd(z1, z2, _mm256_fmadd_pd(y1, y2, _mm256_mul_pd(x1, x2)));
-        __m256d Pr = _mm256_mul_pd(_mm256_mul_pd(R1, R2), R3);
-        __m256d D = _mm256_fmadd_pd(R3, d12, _mm256_fmadd_pd(R2, d31, _mm256_fmadd_pd(R1, d23, Pr)));
-        /* most faces subtend a small solid angle: D > 0 and |N| < tan(pi/8) D, atan2 = atan(N/D) */
-        __m256d aN = _mm256_and_pd(N, absmask);
-        __m256d small = _mm256_cmp_pd(aN, _mm256_mul_pd(tan8, D), _CMP_LT_OQ); /* false for D <= 0 */
-        __m256d w;
-        if (_mm256_movemask_pd(small) == 0xf) {
-            w = _mm256_mul_pd(two, pg_atan_small(_mm256_div_pd(N, D)));
-        } else {
-            w = _mm256_mul_pd(two, pg_atan2(N, D));
-            __m256d onf = _mm256_and_pd(_mm256_cmp_pd(D, zero, _CMP_LT_OQ),
-                                        _mm256_cmp_pd(aN, _mm256_mul_pd(tol, Pr), _CMP_LE_OQ));
-            w = _mm256_andnot_pd(onf, w);
-        }
+        __m256d w = pg_face_w(x1, y1, z1, R1, x2, y2, z2, R2, x3, y3, z3, R3);
         __m256d nx = BC(&F->n[0]), ny = BC(&F->n[1]), nz = BC(&F->n[2]);
         __m256d s = _mm256_fmadd_pd(nz, z1, _mm256_fmadd_pd(ny, y1, _mm256_mul_pd(nx, x1)));
         __m256d wsv = _mm256_mul_pd(w, s);
@@ -344,9 +358,123 @@ void amigo_polygrav_kernel4_avx2(const struct amigo_polygrav *g, const double *P
     }
 }
 
+/** 4x4 transpose: rows r0..r3 (x y z R of four vertices) -> x, y, z, R vectors over the four. */
+static inline void pg_transpose(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d *x, __m256d *y, __m256d *z,
+                                __m256d *R)
+{
+    __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+    __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    *x = _mm256_permute2f128_pd(t0, t2, 0x20);
+    *y = _mm256_permute2f128_pd(t1, t3, 0x20);
+    *z = _mm256_permute2f128_pd(t0, t2, 0x31);
+    *R = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+static inline double pg_hsum(__m256d v)
+{
+    double a[4];
+    _mm256_storeu_pd(a, v);
+    return (a[0] + a[1]) + (a[2] + a[3]);
+}
+
+#define LD4(ws, idx, k) pg_transpose(_mm256_load_pd(ws + 4 * (size_t)idx[k]), _mm256_load_pd(ws + 4 * (size_t)idx[k + 1]), \
+                                     _mm256_load_pd(ws + 4 * (size_t)idx[k + 2]), _mm256_load_pd(ws + 4 * (size_t)idx[k + 3]), \
+                                     &x##idx, &y##idx, &z##idx, &R##idx)
+
+void amigo_polygrav_kernel1_avx2(const struct amigo_polygrav *g, const double *P, double *ws, amigo_field_sample *out)
+{
+    const __m256d px = _mm256_set1_pd(P[0]), py = _mm256_set1_pd(P[1]), pz = _mm256_set1_pd(P[2]);
+    const __m256d zero = _mm256_setzero_pd();
+    /* 1. vertex pass, four vertices at a time, stored as (x y z |r|) per vertex */
+    for (size_t i = 0; i < g->nv4; i += 4) {
+        __m256d rx = _mm256_sub_pd(_mm256_load_pd(g->sv[0] + i), px);
+        __m256d ry = _mm256_sub_pd(_mm256_load_pd(g->sv[1] + i), py);
+        __m256d rz = _mm256_sub_pd(_mm256_load_pd(g->sv[2] + i), pz);
+        __m256d R = _mm256_sqrt_pd(
+            _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)), _mm256_mul_pd(rz, rz)));
+        __m256d a, b, c, d;
+        pg_transpose(rx, ry, rz, R, &a, &b, &c, &d); /* the transpose is its own inverse */
+        _mm256_store_pd(ws + 4 * i, a);
+        _mm256_store_pd(ws + 4 * i + 4, b);
+        _mm256_store_pd(ws + 4 * i + 8, c);
+        _mm256_store_pd(ws + 4 * i + 12, d);
+    }
+    /* 2. edges, four per lane group */
+    __m256d Ue = zero, gex = zero, gey = zero, gez = zero;
+    __m256d He0 = zero, He1 = zero, He2 = zero, He3 = zero, He4 = zero, He5 = zero;
+    const uint32_t *ea = g->sea, *eb = g->seb;
+    for (size_t e = 0; e < g->ne4; e += 4) {
+        __m256d xea, yea, zea, Rea, xeb, yeb, zeb, Reb;
+        LD4(ws, ea, e);
+        LD4(ws, eb, e);
+        __m256d L = pg_edge_L(xea, yea, zea, Rea, xeb, yeb, zeb, Reb, _mm256_load_pd(g->selen + e));
+        __m256d E0 = _mm256_load_pd(g->seE[0] + e), E1 = _mm256_load_pd(g->seE[1] + e), E2 = _mm256_load_pd(g->seE[2] + e);
+        __m256d E3 = _mm256_load_pd(g->seE[3] + e), E4 = _mm256_load_pd(g->seE[4] + e), E5 = _mm256_load_pd(g->seE[5] + e);
+        __m256d Erx = _mm256_fmadd_pd(E2, zea, _mm256_fmadd_pd(E1, yea, _mm256_mul_pd(E0, xea)));
+        __m256d Ery = _mm256_fmadd_pd(E4, zea, _mm256_fmadd_pd(E3, yea, _mm256_mul_pd(E1, xea)));
+        __m256d Erz = _mm256_fmadd_pd(E5, zea, _mm256_fmadd_pd(E4, yea, _mm256_mul_pd(E2, xea)));
+        __m256d rEr = _mm256_fmadd_pd(zea, Erz, _mm256_fmadd_pd(yea, Ery, _mm256_mul_pd(xea, Erx)));
+        Ue = _mm256_fmadd_pd(L, rEr, Ue);
+        gex = _mm256_fmadd_pd(L, Erx, gex);
+        gey = _mm256_fmadd_pd(L, Ery, gey);
+        gez = _mm256_fmadd_pd(L, Erz, gez);
+        He0 = _mm256_fmadd_pd(L, E0, He0);
+        He1 = _mm256_fmadd_pd(L, E1, He1);
+        He2 = _mm256_fmadd_pd(L, E2, He2);
+        He3 = _mm256_fmadd_pd(L, E3, He3);
+        He4 = _mm256_fmadd_pd(L, E4, He4);
+        He5 = _mm256_fmadd_pd(L, E5, He5);
+    }
+    /* 3. faces, four per lane group */
+    __m256d Uf = zero, gfx = zero, gfy = zero, gfz = zero, wsum = zero;
+    __m256d Hf0 = zero, Hf1 = zero, Hf2 = zero, Hf3 = zero, Hf4 = zero, Hf5 = zero;
+    const uint32_t *f0 = g->sf[0], *f1 = g->sf[1], *f2 = g->sf[2];
+    for (size_t k = 0; k < g->nf4; k += 4) {
+        __m256d xf0, yf0, zf0, Rf0, xf1, yf1, zf1, Rf1, xf2, yf2, zf2, Rf2;
+        LD4(ws, f0, k);
+        LD4(ws, f1, k);
+        LD4(ws, f2, k);
+        __m256d w = pg_face_w(xf0, yf0, zf0, Rf0, xf1, yf1, zf1, Rf1, xf2, yf2, zf2, Rf2);
+        __m256d nx = _mm256_load_pd(g->sfn[0] + k), ny = _mm256_load_pd(g->sfn[1] + k), nz = _mm256_load_pd(g->sfn[2] + k);
+        __m256d s = _mm256_fmadd_pd(nz, zf0, _mm256_fmadd_pd(ny, yf0, _mm256_mul_pd(nx, xf0)));
+        __m256d wsv = _mm256_mul_pd(w, s);
+        Uf = _mm256_fmadd_pd(wsv, s, Uf);
+        gfx = _mm256_fmadd_pd(wsv, nx, gfx);
+        gfy = _mm256_fmadd_pd(wsv, ny, gfy);
+        gfz = _mm256_fmadd_pd(wsv, nz, gfz);
+        Hf0 = _mm256_fmadd_pd(w, _mm256_load_pd(g->sfF[0] + k), Hf0);
+        Hf1 = _mm256_fmadd_pd(w, _mm256_load_pd(g->sfF[1] + k), Hf1);
+        Hf2 = _mm256_fmadd_pd(w, _mm256_load_pd(g->sfF[2] + k), Hf2);
+        Hf3 = _mm256_fmadd_pd(w, _mm256_load_pd(g->sfF[3] + k), Hf3);
+        Hf4 = _mm256_fmadd_pd(w, _mm256_load_pd(g->sfF[4] + k), Hf4);
+        Hf5 = _mm256_fmadd_pd(w, _mm256_load_pd(g->sfF[5] + k), Hf5);
+        wsum = _mm256_add_pd(wsum, w);
+    }
+    const double Gr = g->Grho;
+    out->U_m2ps2 = 0.5 * Gr * (pg_hsum(Ue) - pg_hsum(Uf));
+    out->g_A_mps2[0] = Gr * (pg_hsum(gfx) - pg_hsum(gex));
+    out->g_A_mps2[1] = Gr * (pg_hsum(gfy) - pg_hsum(gey));
+    out->g_A_mps2[2] = Gr * (pg_hsum(gfz) - pg_hsum(gez));
+    out->H_A_ps2[0] = Gr * (pg_hsum(He0) - pg_hsum(Hf0));
+    out->H_A_ps2[1] = Gr * (pg_hsum(He1) - pg_hsum(Hf1));
+    out->H_A_ps2[2] = Gr * (pg_hsum(He2) - pg_hsum(Hf2));
+    out->H_A_ps2[3] = Gr * (pg_hsum(He3) - pg_hsum(Hf3));
+    out->H_A_ps2[4] = Gr * (pg_hsum(He4) - pg_hsum(Hf4));
+    out->H_A_ps2[5] = Gr * (pg_hsum(He5) - pg_hsum(Hf5));
+    out->laplacian_ps2 = -Gr * pg_hsum(wsum);
+}
+
 #else /* no AVX2/FMA compiler support: the library uses the scalar reference kernel */
 
 int amigo_polygrav_avx2_available(void) { return 0; }
+
+void amigo_polygrav_kernel1_avx2(const struct amigo_polygrav *g, const double *P, double *ws, amigo_field_sample *out)
+{
+    (void)g;
+    (void)P;
+    (void)ws;
+    (void)out;
+}
 
 int amigo_polygrav_avx2_math_check(double *max_rel_log, double *max_rel_atan2)
 {

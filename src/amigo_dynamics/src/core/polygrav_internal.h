@@ -43,6 +43,15 @@ struct amigo_polygrav {
     double *v;          /* 3 nv vertex coordinates [m] */
     pg_face *faces;     /* nf */
     pg_edge *edges;     /* ne */
+    /* structure-of-arrays copies for the one-point kernel (faces/edges as SIMD lanes), padded to a
+     * multiple of 4 with null entries (indices 0, zero dyads, zero length: they contribute 0) */
+    size_t nv4, nf4, ne4;
+    double *sv[3];                     /* nv4 vertex x, y, z */
+    uint32_t *sf[3];                   /* nf4 face vertex indices */
+    double *sfn[3], *sfF[6];           /* nf4 normals and F dyads */
+    uint32_t *sea, *seb;               /* ne4 edge end vertices */
+    double *selen, *seE[6];            /* ne4 edge lengths and E dyads */
+    void *soa_block;                   /* one allocation holding all of the above */
     int use_avx2;       /* fast kernel selected */
     int max_threads;    /* batch threads at most */
     size_t n_ws;        /* number of workspaces */
@@ -65,5 +74,11 @@ int amigo_polygrav_avx2_math_check(double *max_rel_log, double *max_rel_atan2);
  */
 void amigo_polygrav_kernel4_avx2(const struct amigo_polygrav *g, const double *P4, double *ws,
                                  amigo_field_sample out[4]);
+
+/**
+ * Fast one-point kernel (four faces / edges per SIMD lane group) with workspace ws (4 * nv4 doubles,
+ * 32-byte aligned). Writes *out.
+ */
+void amigo_polygrav_kernel1_avx2(const struct amigo_polygrav *g, const double *P, double *ws, amigo_field_sample *out);
 
 #endif /* AMIGO_DYNAMICS_POLYGRAV_INTERNAL_H */
