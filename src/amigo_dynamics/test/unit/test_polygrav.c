@@ -17,7 +17,15 @@
  *    finite differences of U against g and of g against H with step h = 1e-4 L at points >= 0.1 L
  *    from the surface: truncation ~ (h/d)^2 ~ 1e-6, round-off ~ eps U / (h |g|) ~ 1e-11, so 1e-5
  *    relative to |g| (|H|); the finite-difference Jacobian of g is symmetric to the same tolerance.
- *  - Fast kernel vs scalar reference: 1e-12 relative (issue 3) on random points near and far.
+ *  - Fast kernels (4-point batch and one-point) vs scalar reference: 1e-12 relative (issue 3) on random
+ *    points near and far (up to ~20 body radii: beyond that the edge and face sums cancel like
+ *    (r/R)^2 and any two double-precision evaluations in different orders drift apart), and on
+ *    vertices, edge midpoints and face centroids (there U, g only at edges/vertices: H diverges at an
+ *    edge and the regularised value depends on how the 1e-14 on-edge test rounds). The kernel's own
+ *    log/atan2 against libm: 2 ulp (4.5e-16).
+ *  - On the surface of Itokawa Q64 (vertices, edge midpoints, face centroids): U, g, H finite; U and g
+ *    continuous: moving 1e-7 of the body size off the surface changes U by <= 2 |g| d and g by
+ *    <= 1e-4 |g| (g is continuous, H only log-divergent at edges, so the change is O(d log d)).
  */
 #include <check.h>
 #include <math.h>
@@ -28,6 +36,7 @@
 #include "amigo_dynamics/polygrav.h"
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/vec.h"
+#include "../../src/core/polygrav_internal.h" /* amigo_polygrav_avx2_math_check (white-box) */
 
 #define DATA AMIGO_DATA_DIR
 
@@ -414,6 +423,89 @@ START_TEST(fast_matches_scalar_reference)
 }
 END_TEST
 
+START_TEST(simd_math_functions)
+{
+    double el = 1.0, ea = 1.0;
+    if (!amigo_polygrav_avx2_math_check(&el, &ea)) return; /* no AVX2 kernel on this machine/build */
+    ck_assert_msg(el <= 4.5e-16, "log ratio rel err %g", el);
+    ck_assert_msg(ea <= 4.5e-16, "atan2 rel err %g", ea);
+}
+END_TEST
+
+static void compare_ref(const amigo_polygrav *g, const double *p, const amigo_field_sample *fast, double rho, int i,
+                        int check_H)
+{
+    amigo_field_sample fr;
+    ck_assert_int_eq(amigo_polygrav_eval_ref(g, p, &fr), AMIGO_OK);
+    ck_assert_msg(fabs(fast->U_m2ps2 - fr.U_m2ps2) <= 1e-12 * fabs(fr.U_m2ps2), "pt %d U %.17g ref %.17g", i, fast->U_m2ps2,
+                  fr.U_m2ps2);
+    ck_assert_msg(vdist(fast->g_A_mps2, fr.g_A_mps2, 3) <= 1e-12 * vnorm(fr.g_A_mps2, 3), "pt %d g rel %g", i,
+                  vdist(fast->g_A_mps2, fr.g_A_mps2, 3) / vnorm(fr.g_A_mps2, 3));
+    if (!check_H) return;
+    ck_assert_msg(sdist(fast->H_A_ps2, fr.H_A_ps2) <= 1e-12 * snorm(fr.H_A_ps2), "pt %d H rel %g", i,
+                  sdist(fast->H_A_ps2, fr.H_A_ps2) / snorm(fr.H_A_ps2));
+    ck_assert_double_eq_tol(fast->laplacian_ps2, fr.laplacian_ps2, 1e-12 * 4 * AMIGO_PI * AMIGO_G_SI * rho);
+}
+
+START_TEST(itokawa_q64_fast_vs_ref_and_surface)
+{
+    amigo_shape s;
+    const double rho = 1973.5;
+    amigo_polygrav *g = load_model("shapes/itokawa_gaskell_q64_24578v_49152f_km_clean.obj", AMIGO_SHAPE_UNITS_KM, 0, rho, &s);
+    double com[3];
+    amigo_polygrav_com(g, com);
+    enum { N = 48 };
+    double P[3 * N];
+    unsigned long long seed = 777;
+    for (int i = 0; i < N; ++i) {
+        size_t f = (size_t)(urand(&seed) * (double)s.n_faces);
+        const uint32_t *t = s.faces + 3 * f;
+        for (int j = 0; j < 3; ++j) {
+            const double a = s.v_PO_A_m[3 * t[0] + j], b = s.v_PO_A_m[3 * t[1] + j], c = s.v_PO_A_m[3 * t[2] + j];
+            switch (i % 6) {
+            case 0: P[3 * i + j] = a; break;                             /* on a vertex */
+            case 1: P[3 * i + j] = 0.5 * (a + b); break;                 /* on an edge */
+            case 2: P[3 * i + j] = (a + b + c) / 3.0; break;             /* on a face */
+            case 3: P[3 * i + j] = com[j] + 1.01 * ((a + b + c) / 3.0 - com[j]); break; /* just outside */
+            case 4: P[3 * i + j] = com[j] + 0.9 * (a - com[j]); break;   /* inside */
+            default: P[3 * i + j] = com[j] + (2.0 + 18.0 * urand(&seed)) * (a - com[j]); break; /* far */
+            }
+        }
+    }
+    amigo_field_sample fb[N];
+    ck_assert_int_eq(amigo_polygrav_eval_batch(g, N, P, fb, 0), AMIGO_OK);
+    for (int i = 0; i < N; ++i) {
+        amigo_field_sample f1;
+        ck_assert_int_eq(amigo_polygrav_eval(g, P + 3 * i, &f1), AMIGO_OK);
+        /* H at a point on an edge or vertex is the regularised value (log-divergent term dropped when
+           the point is within 1e-14 of the edge line): the two kernels round the test differently */
+        int onedge = i % 6 <= 1;
+        compare_ref(g, P + 3 * i, &fb[i], rho, i, !onedge);
+        compare_ref(g, P + 3 * i, &f1, rho, i, !onedge);
+        ck_assert(isfinite(f1.U_m2ps2) && amigo_v3_isfinite(f1.g_A_mps2) && isfinite(snorm(f1.H_A_ps2)));
+        if (i % 6 <= 2) {
+            /* continuity of U and g across the surface: step d = 5e-5 m (1e-7 of the ~500 m body) along
+               the direction away from the CoM, both ways */
+            double u[3], q[3];
+            amigo_v3_sub(u, P + 3 * i, com);
+            amigo_v3_normalize(u);
+            for (int side = -1; side <= 1; side += 2) {
+                const double d = 5e-5;
+                amigo_v3_axpy(q, P + 3 * i, side * d, u);
+                amigo_field_sample fq;
+                ck_assert_int_eq(amigo_polygrav_eval(g, q, &fq), AMIGO_OK);
+                double gn = vnorm(f1.g_A_mps2, 3);
+                ck_assert_msg(fabs(fq.U_m2ps2 - f1.U_m2ps2) <= 2.0 * gn * d, "pt %d U jump", i);
+                ck_assert_msg(vdist(fq.g_A_mps2, f1.g_A_mps2, 3) <= 1e-4 * gn, "pt %d g jump %g", i,
+                              vdist(fq.g_A_mps2, f1.g_A_mps2, 3) / gn);
+            }
+        }
+    }
+    amigo_shape_free(&s);
+    amigo_polygrav_destroy(g);
+}
+END_TEST
+
 START_TEST(field_interface_and_accessors)
 {
     amigo_shape s;
@@ -564,6 +656,8 @@ int main(void)
     tcase_add_test(tc, far_field_point_mass);
     tcase_add_test(tc, finite_differences_castalia);
     tcase_add_test(tc, fast_matches_scalar_reference);
+    tcase_add_test(tc, simd_math_functions);
+    tcase_add_test(tc, itokawa_q64_fast_vs_ref_and_surface);
     tcase_add_test(tc, field_interface_and_accessors);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(s, tc);
