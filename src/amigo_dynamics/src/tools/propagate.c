@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/orbit.h"
 #include "amigo_dynamics/polygrav.h"
@@ -14,16 +15,6 @@
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
 
-#if defined(__has_include)
-#if __has_include("amigo_dynamics/bodies.h")
-#include "amigo_dynamics/bodies.h"
-#define HAVE_BODIES 1
-#endif
-#endif
-
-#ifndef AMIGO_DATA_DIR
-#define AMIGO_DATA_DIR "."
-#endif
 
 static void usage(FILE *f)
 {
@@ -54,19 +45,12 @@ static void usage(FILE *f)
             "                      the mesh = 0, located by root finding); it is then the last row\n"
             "  --data-dir DIR      data directory for named bodies (default %s)\n"
             "Exit status: 0 ok, 2 bad arguments, 1 failure while loading or propagating.\n",
-#ifdef HAVE_BODIES
-            " (list below)",
-#else
-            " (named bodies: not available in this build)",
-#endif
-            AMIGO_DATA_DIR);
-#ifdef HAVE_BODIES
+            " (list below)", amigo_body_data_dir());
     fprintf(f, "\nNamed bodies (GM, spin period):\n");
     for (size_t i = 0; i < amigo_body_count(); ++i) {
         const amigo_body_info *b = amigo_body_at(i);
         fprintf(f, "  %-14s GM %.12g m^3/s^2, P %.7g h, %s\n", b->name, b->gm_m3s2, b->period_s / 3600.0, b->shape_file);
     }
-#endif
 }
 
 static int bad(const char *fmt, const char *arg)
@@ -117,7 +101,7 @@ static int file_exists(const char *path)
 
 int main(int argc, char **argv)
 {
-    const char *shape = NULL, *units = NULL, *state = NULL, *method = "adams", *data_dir = AMIGO_DATA_DIR;
+    const char *shape = NULL, *units = NULL, *state = NULL, *method = "adams", *data_dir = NULL;
     double gm = NAN, density = NAN, period_h = NAN, t_end = NAN, dt_out = NAN, rtol = 1e-10, atol = 1e-10, h_rk4 = 1.0;
     int zero_based = -1, stop_on_impact = 0;
 
@@ -175,29 +159,19 @@ int main(int argc, char **argv)
     amigo_shape_load_opts lo = amigo_shape_load_opts_default();
     char path[4096];
     const char *file = shape;
-    int named = 0;
     if (!file_exists(shape)) {
-#ifdef HAVE_BODIES
         const amigo_body_info *b = amigo_body_find(shape);
         if (b == NULL) {
-            fprintf(stderr, "amigo propagate: --shape '%s' is neither a readable file nor a known body\n", shape);
+            fprintf(stderr, "amigo propagate: --shape '%s' is neither a readable file nor a known body (see --help)\n",
+                    shape);
             return 2;
         }
-        if ((size_t)snprintf(path, sizeof path, "%s/%s", data_dir, b->shape_file) >= sizeof path)
-            return bad("%s", "data path too long");
+        if (amigo_body_shape_path(b, data_dir, path, sizeof path) != AMIGO_OK) return bad("%s", "data path too long");
         file = path;
-        named = 1;
         lo.units = b->units;
         lo.zero_based = b->zero_based;
         if (isnan(gm) && isnan(density)) gm = b->gm_m3s2;
         if (isnan(period_h)) period_h = b->period_s / 3600.0;
-#else
-        (void)path;
-        (void)data_dir;
-        fprintf(stderr, "amigo propagate: --shape '%s' is not a readable file (named bodies are not available in this build)\n",
-                shape);
-        return 2;
-#endif
     }
     if (units != NULL) {
         if (strcmp(units, "km") == 0) lo.units = AMIGO_SHAPE_UNITS_KM;
@@ -207,7 +181,6 @@ int main(int argc, char **argv)
     if (zero_based == 1) lo.zero_based = 1;
     if (isnan(gm) && isnan(density)) return bad("%s", "give --gm GM or --density RHO");
     if (isnan(period_h)) return bad("%s", "--period-h P is required");
-    (void)named;
 
     amigo_shape s;
     amigo_errbuf eb = {{0}};
