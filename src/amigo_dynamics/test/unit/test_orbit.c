@@ -26,6 +26,7 @@
 
 #include "amigo_dynamics/env.h"
 #include "amigo_dynamics/orbit.h"
+#include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/polygrav.h"
 #include "amigo_dynamics/shape.h"
@@ -353,6 +354,58 @@ START_TEST(jacobi_drift_eros_polyhedron_10h)
 }
 END_TEST
 
+/* Jacobi integral over a 10 h hop-like arc near Itokawa (coarse 1622-face mesh, GM 2.34268,
+ * P 12.132 h): polar, 450 m over the pole at 0.072 m/s, CVODE Adams at rtol 1e-12 with the BVH
+ * altitude as impact root (the arc must not touch the surface). Measured 1.6e-11; bound 1e-10. */
+static amigo_status bvh_altitude(const void *ctx, const double r[3], double *h)
+{
+    return amigo_surface_signed_distance((const amigo_bvh *)ctx, r, h);
+}
+
+START_TEST(jacobi_drift_itokawa_coarse_10h_rtol_1e12)
+{
+    const amigo_body_info *b = amigo_body_find("itokawa_1622");
+    ck_assert_ptr_nonnull(b);
+    amigo_shape sh;
+    amigo_errbuf eb = {{0}};
+    ck_assert_msg(amigo_body_load_shape(b, NULL, &sh, &eb) >= 0, "%s", eb.msg);
+    double rho;
+    amigo_shape_massprops mp;
+    amigo_polygrav *g = NULL;
+    amigo_bvh *bvh = NULL;
+    ck_assert_int_eq(amigo_polygrav_density_for_gm(&sh, b->gm_m3s2, &rho), AMIGO_OK);
+    ck_assert_int_eq(amigo_shape_massprops_compute(&sh, rho, &mp), AMIGO_OK);
+    ck_assert_int_eq(amigo_polygrav_create(&sh, rho, &g), AMIGO_OK);
+    ck_assert_int_eq(amigo_bvh_create(&sh, &bvh), AMIGO_OK);
+    amigo_orbit_params p = amigo_orbit_params_default();
+    p.field = amigo_polygrav_field(g);
+    ck_assert_int_eq(amigo_orbit_spin_from_period(b->period_s, p.omega_AN_A_radps), AMIGO_OK);
+    amigo_v3_copy(p.r_CO_A_m, mp.com_PO_A_m);
+    amigo_orbit_prop_opts o = amigo_orbit_prop_opts_default();
+    o.rtol = 1e-12;
+    o.atol = 1e-14;
+    o.altitude = bvh_altitude;
+    o.altitude_ctx = bvh;
+    amigo_orbit_prop *pr = NULL;
+    double r0[3] = {0.0, 0.0, 450.0}, v0[3] = {0.072, 0.0, 0.0}, C0, C, worst = 0.0;
+    ck_assert_int_eq(amigo_orbit_prop_create(&p, &o, &pr), AMIGO_OK);
+    ck_assert_int_eq(amigo_orbit_prop_reset(pr, 0.0, r0, v0), AMIGO_OK);
+    ck_assert_int_eq(amigo_orbit_jacobi(&p, r0, v0, &C0), AMIGO_OK);
+    for (int k = 1; k <= 60; ++k) {
+        double r[3], v[3], t;
+        ck_assert_int_eq(amigo_orbit_prop_advance(pr, 600.0 * k, &t, r, v, NULL), AMIGO_OK); /* no impact */
+        ck_assert_int_eq(amigo_orbit_jacobi(&p, r, v, &C), AMIGO_OK);
+        worst = fmax(worst, fabs(C - C0));
+    }
+    fprintf(stderr, "Jacobi drift (Itokawa 1622 faces, 10 h, rtol 1e-12): %.3g relative\n", worst / fabs(C0));
+    ck_assert_msg(worst <= 1e-10 * fabs(C0), "Jacobi drift %g of %g", worst, C0);
+    amigo_orbit_prop_destroy(pr);
+    amigo_bvh_destroy(bvh);
+    amigo_polygrav_destroy(g);
+    amigo_shape_free(&sh);
+}
+END_TEST
+
 static amigo_status eros_altitude(const void *ctx, const double r[3], double *h)
 {
     return amigo_surface_signed_distance((const amigo_bvh *)ctx, r, h);
@@ -644,6 +697,7 @@ int main(void)
     tcase_add_test(tc, impact_on_sphere_closed_form);
     tcase_add_test(tc, rotating_frame_orbit_about_eros);
     tcase_add_test(tc, jacobi_drift_eros_polyhedron_10h);
+    tcase_add_test(tc, jacobi_drift_itokawa_coarse_10h_rtol_1e12);
     tcase_add_test(tc, impact_on_eros_mesh);
     tcase_add_test(tc, negatives);
     suite_add_tcase(s, tc);
