@@ -24,9 +24,13 @@
  * "On" means within a relative 1e-14 of the face plane / edge line.
  *
  * Kernels: the plain double-precision scalar reference (amigo_polygrav_eval_ref, always present) and,
- * when the CPU has AVX2 + FMA and SLEEF was found at build time, a vectorised kernel (4 points per
- * SIMD lane group, SLEEF 1-ulp log/atan2) that agrees with the reference to ~1e-13 relative.
- * amigo_polygrav_eval / _eval_batch pick the fast kernel when available (see amigo_polygrav_kernel_name()).
+ * when the CPU has AVX2 + FMA (runtime check; the file is built with -mavx2 -mfma on x86-64), two
+ * vectorised kernels with their own 1-2 ulp log/atan2 (one division each): a 4-point kernel (one point
+ * per SIMD lane; amigo_polygrav_eval_batch) and a 1-point kernel (four faces/edges per lane group;
+ * amigo_polygrav_eval). Both agree with the reference to ~1e-13 relative (tested at 1e-12).
+ * On the 49152-face Itokawa Q64 model (AMD EPYC, 2 cores): ~9.6 ns per face and point on one core for
+ * U + g + H, ~4.9 ns with both cores; the scalar reference takes ~80-90 ns.
+ * See amigo_polygrav_kernel_name() for the kernel in use.
  */
 #ifndef AMIGO_DYNAMICS_POLYGRAV_H
 #define AMIGO_DYNAMICS_POLYGRAV_H
@@ -48,7 +52,7 @@ typedef struct amigo_polygrav amigo_polygrav;
 typedef enum amigo_polygrav_kernel {
     AMIGO_POLYGRAV_KERNEL_AUTO = 0,   /**< fastest available on this CPU */
     AMIGO_POLYGRAV_KERNEL_SCALAR = 1, /**< plain double-precision reference loop */
-    AMIGO_POLYGRAV_KERNEL_AVX2 = 2    /**< AVX2+FMA with SLEEF (AMIGO_ERR_UNSUPPORTED when unavailable) */
+    AMIGO_POLYGRAV_KERNEL_AVX2 = 2    /**< AVX2+FMA kernels (AMIGO_ERR_UNSUPPORTED when the CPU/build lacks them) */
 } amigo_polygrav_kernel;
 
 /** Creation options. Start from amigo_polygrav_opts_default(). */

@@ -1,22 +1,25 @@
 /**
  * @file polygrav_avx2.c
- * @brief AVX2 + FMA kernel of the Werner-Scheeres polyhedron gravity: four field points per pass,
- *        one point per SIMD lane, so every face/edge constant is a broadcast load and no gathers
- *        are needed.
+ * @brief AVX2 + FMA kernels of the Werner-Scheeres polyhedron gravity.
  *
- * Per call (4 points):
+ * amigo_polygrav_kernel4_avx2 (batches): four field points per pass, one point per SIMD lane, so every
+ * face/edge constant is a broadcast load and no gathers are needed:
  *  1. vertex pass: r_i = v_i - P and |r_i| for every vertex, into the workspace (x,y,z,|r| x 4 lanes);
- *  2. edge pass: one log per edge, the well-conditioned form of L_e of polygrav.c (cross-product
- *     form only when some lane projects inside the edge); pg_log_ratio() computes ln(num/den) with a
- *     single division;
- *  3. face pass: one atan2 per face, pg_atan2() with a single division.
- * The two elementary functions are this file's own (fdlibm's minimax polynomials, ~1-2 ulp; checked
- * against libm by amigo_polygrav_avx2_math_check(), called from the unit tests). They replaced SLEEF's
- * Sleef_logd4_u35avx2 / Sleef_atan2d4_u35avx2, which took ~3/4 of the kernel's time as out-of-line
- * calls (17 ns per face-point against ~6 with these).
- * The formulas, branch conditions and summation order follow the scalar reference (polygrav.c)
- * term by term, so the two agree to rounding (tested at 1e-12 relative). This file is compiled with
- * -mavx2 -mfma (cmake/core.cmake); the library calls it only when amigo_polygrav_avx2_available().
+ *  2. edge pass: one log per edge: L_e = 2 atanh(e/(r1+r2)) (fast path, accurate for distant edges)
+ *     or the well-conditioned log of polygrav.c's edge_L() (cross-product form when a lane projects
+ *     inside the edge), pg_log_ratio() computing ln(num/den) with a single division;
+ *  3. face pass: one atan per face: atan(N/D) when the face subtends a small angle (fast path), the
+ *     full pg_atan2() otherwise, one division either way.
+ * amigo_polygrav_kernel1_avx2 (single points): the same math with four consecutive faces/edges per
+ * lane group, reading structure-of-arrays copies and the per-point vertex offsets through 4x4
+ * transposes.
+ * The elementary functions are this file's own (fdlibm's minimax polynomials in Estrin form, 1-2 ulp;
+ * checked against libm by amigo_polygrav_avx2_math_check(), called from the unit tests). They replaced
+ * SLEEF's Sleef_logd4_u10avx2 / Sleef_atan2d4_u10avx2 (24 ns per face-point, ~3/4 of the time in the
+ * two out-of-line calls) and _u35 (17 ns); with the fast paths the kernel takes ~9.6 ns.
+ * Formulas and branch conditions follow the scalar reference (polygrav.c) term by term, so the kernels
+ * agree with it to rounding (tested at 1e-12 relative). This file is compiled with -mavx2 -mfma
+ * (cmake/core.cmake); the library calls it only when amigo_polygrav_avx2_available().
  */
 #include "polygrav_internal.h"
 
