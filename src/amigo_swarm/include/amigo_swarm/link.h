@@ -22,8 +22,8 @@
  * Guard (GUIDE.md 6, never on the real network): amigo_link_create() refuses to create a
  * participant unless the configuration -- params.config, else $CYCLONEDDS_URI -- is present and
  * passes amigo_link_guard_check(): multicast off, interfaces and unicast peers on loopback, or on
- * private addresses only when the process runs in a network namespace other than the initial one
- * (a test-created namespace with a veth pair).
+ * private addresses only when the process runs in a test-created network namespace (a named
+ * namespace amigo_* with a veth pair, see amigo_link_in_test_netns()).
  */
 #ifndef AMIGO_SWARM_LINK_H
 #define AMIGO_SWARM_LINK_H
@@ -121,8 +121,8 @@ amigo_link_params amigo_link_params_default(void);
  * there is one; at least one interface is named (<NetworkInterface name|address>, or the older
  * <NetworkInterfaceAddress>), none with autodetermine="true"; at least one <Peer address>; every
  * interface is loopback ("lo", 127.x.x.x, localhost) and every peer is 127.x.x.x / localhost --
- * except that, when the process runs in a network namespace other than the initial one (a
- * test-created namespace), interfaces may be any named interface and peers private IPv4 addresses
+ * except that, when the process runs in a test-created network namespace (amigo_link_in_test_netns()),
+ * interfaces may be any named interface and peers private IPv4 addresses
  * (10/8, 172.16/12, 192.168/16). XML comments are ignored.
  * @param eb out (may be NULL): why a configuration was refused
  * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM (refused).
@@ -132,7 +132,10 @@ amigo_status amigo_link_guard_check(const char *config_xml, amigo_errbuf *eb);
 /** Same as amigo_link_guard_check() with the namespace condition given (for tests). */
 amigo_status amigo_link_guard_check_ns(const char *config_xml, int in_test_netns, amigo_errbuf *eb);
 
-/** @return 1 when this process runs in a network namespace other than PID 1's, 0 otherwise (or unknown). */
+/**
+ * @return 1 when this process runs in a test-created network namespace -- a named namespace
+ *         /run/netns/amigo* (`ip netns add amigo_...`, as the multi-host test does) -- 0 otherwise.
+ */
 int amigo_link_in_test_netns(void);
 
 /**

@@ -7,17 +7,30 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <dirent.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int amigo_link_in_test_netns(void)
 {
-    char a[128], b[128];
-    ssize_t na = readlink("/proc/self/ns/net", a, sizeof a - 1);
-    ssize_t nb = readlink("/proc/1/ns/net", b, sizeof b - 1);
-    if (na <= 0 || nb <= 0) return 0; /* unknown: treat as the initial namespace */
-    a[na] = '\0';
-    b[nb] = '\0';
-    return strcmp(a, b) != 0;
+    /* A test-created namespace is a named one (ip netns add amigo_...): /run/netns/amigo* is a bind
+     * mount of that namespace, so its inode equals that of our /proc/self/ns/net. (Comparing with
+     * /proc/1/ns/net is not possible where PID 1 is not ours to inspect.) */
+    struct stat self;
+    if (stat("/proc/self/ns/net", &self) != 0) return 0;
+    DIR *d = opendir("/run/netns");
+    if (d == NULL) return 0;
+    int found = 0;
+    struct dirent *e;
+    while (!found && (e = readdir(d)) != NULL) {
+        if (strncmp(e->d_name, "amigo", 5) != 0) continue;
+        char path[300];
+        struct stat ns;
+        snprintf(path, sizeof path, "/run/netns/%s", e->d_name);
+        if (stat(path, &ns) == 0 && ns.st_dev == self.st_dev && ns.st_ino == self.st_ino) found = 1;
+    }
+    closedir(d);
+    return found;
 }
 
 amigo_status amigo_link_config_resolve(const char *config, char *buf, size_t cap, amigo_errbuf *eb)

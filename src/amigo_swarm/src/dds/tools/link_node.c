@@ -130,6 +130,8 @@ int main(int argc, char **argv)
     const double t0 = now_s();
     double t = 0, next_cmd = 0, next_est = 0, next_tel = 0, last_hb = -1e9, safe_since = 0, safe_time = 0;
     double max_hb_gap = 0, first_hb = -1;
+    double max_delay = 0;
+    unsigned long late = 0;
     unsigned long sent = 0, n_tel = 0, n_samples = 0, dups = 0, injected = 0, foreign = 0;
     uint32_t received = 0, last_contig = 0, seq_tel = 0, safe_events = 0, max_seq = 0;
     int mode = AMIGO_LINK_MODE_SAFE; /* a robot starts safe until it hears the mothership */
@@ -153,7 +155,7 @@ int main(int argc, char **argv)
                 snprintf(c.robot, sizeof c.robot, "%s", robot);
                 c.seq = (uint32_t)(sent + 1);
                 c.kind = AMIGO_LINK_CMD_HOP;
-                c.stamp_s = t;
+                c.stamp_s = t0 + t; /* CLOCK_MONOTONIC: the same clock on both hosts of one machine */
                 c.target_A_m[0] = 100.0 + (double)sent;
                 st = amigo_link_send_command(l, &c, t);
                 if (st < 0) { fprintf(stderr, "send_command: %s\n", amigo_status_str(st)); rc = 4; break; }
@@ -191,6 +193,9 @@ int main(int argc, char **argv)
                     if (seen[s]) { ++dups; continue; }
                     seen[s] = 1;
                     ++received;
+                    double delay = t0 + t - cmds[k].stamp_s;
+                    if (delay > max_delay) max_delay = delay;
+                    if (delay > 1.0) ++late;
                     if (s > max_seq) max_seq = s;
                     while (last_contig + 1 < MAX_SEQ && seen[last_contig + 1]) ++last_contig;
                 }
@@ -285,8 +290,10 @@ int main(int argc, char **argv)
     if (is_r) {
         fprintf(out, ",\"commands_received\":%u,\"last_command_seq\":%u,\"max_command_seq\":%u,\"duplicates\":%lu,"
                      "\"foreign_commands\":%lu,\"safe_events\":%u,\"safe_time_s\":%.3f,\"safe_intervals\":[%s],"
-                     "\"max_heartbeat_gap_s\":%.3f,\"telemetry_sent\":%u,\"mode_at_end\":%d",
-                received, last_contig, max_seq, dups, foreign, safe_events, safe_time, safe_log, max_hb_gap, seq_tel, mode);
+                     "\"max_heartbeat_gap_s\":%.3f,\"telemetry_sent\":%u,\"mode_at_end\":%d,"
+                     "\"max_command_delay_s\":%.3f,\"late_commands\":%lu",
+                received, last_contig, max_seq, dups, foreign, safe_events, safe_time, safe_log, max_hb_gap, seq_tel, mode,
+                max_delay, late);
     }
     if (is_l) fprintf(out, ",\"commands_injected\":%lu", injected);
     fprintf(out, "}\n");
