@@ -34,6 +34,9 @@
  * slides with |F_t| = mu F_n. amigo_contact_project() (after each accepted step) keeps s tangential and
  * within the cap and zeroes it for points out of contact.
  *
+ * Broad phase: one signed-distance query at the CoM; when it exceeds the largest distance from the CoM
+ * to any contact point, no point can touch and the nine point queries are skipped.
+ *
  * Velocities are relative to the terrain (the asteroid_fixed frame A). The paper gives no K, C, mu:
  * the defaults below are stated assumptions (amigo_contact_params_default()).
  */
@@ -90,7 +93,10 @@ typedef struct amigo_contact_output {
     double ds_A_mps[AMIGO_CONTACT_MAX_POINTS][3];     /**< [m/s] d s / dt of each stick spring, A */
     int active[AMIGO_CONTACT_MAX_POINTS];             /**< 1 while the point penetrates */
     int sliding[AMIGO_CONTACT_MAX_POINTS];            /**< 1 when the friction force is at the Coulomb cap */
-    double depth_m[AMIGO_CONTACT_MAX_POINTS];         /**< [m] penetration (> 0 in contact; <= 0: distance to go) */
+    double depth_m[AMIGO_CONTACT_MAX_POINTS];         /**< [m] penetration (> 0 in contact; <= 0: minus the distance to go;
+                                                           when the whole robot is far from the surface, a common bound
+                                                           |depth| >= that is reported for every point and p_A_m, n_A are 0;
+                                                           -INFINITY for unused slots) */
     double Fn_n[AMIGO_CONTACT_MAX_POINTS];            /**< [N] normal force magnitude (0 out of contact) */
     double Ft_A_n[AMIGO_CONTACT_MAX_POINTS][3];       /**< [N] friction force, A */
     double p_A_m[AMIGO_CONTACT_MAX_POINTS][3];        /**< [m] contact point (corner / closest surface point), A */

@@ -166,6 +166,19 @@ amigo_status amigo_contact_eval(const amigo_contact_params *p, const amigo_conta
         o.depth_m[i] = -INFINITY;
     }
     amigo_status st;
+    /* broad phase: the signed distance is 1-Lipschitz, so when the CoM is farther from the surface
+     * than every contact point is from the CoM, nothing can touch (one query instead of nine in flight) */
+    double bound = g->sphere_radius_m > 0.0 ? amigo_v3_norm(g->r_sphere_B_m) + g->sphere_radius_m : 0.0;
+    for (size_t k = 0; k < g->n_corners; ++k) bound = fmax(bound, amigo_v3_norm(g->r_corner_B_m[k]));
+    double d_com;
+    st = amigo_surface_signed_distance(terrain, pose->r_BO_A_m, &d_com);
+    if (st != AMIGO_OK) return st;
+    if (d_com > bound * (1.0 + 1e-12) + 1e-9) {
+        for (int i = 0; i < AMIGO_CONTACT_MAX_POINTS; ++i) o.depth_m[i] = bound - d_com;
+        amigo_m33t_mul_v3(o.L_B_nm, dcm, L_A);
+        *out = o;
+        return AMIGO_OK;
+    }
     for (size_t k = 0; k < g->n_corners; ++k) {
         double x[3], rc[3];
         amigo_m33_mul_v3(rc, dcm, g->r_corner_B_m[k]);

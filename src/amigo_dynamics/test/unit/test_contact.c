@@ -219,6 +219,24 @@ START_TEST(static_forces)
     ck_assert_uint_eq(o.n_active, 0);
     ck_assert_double_eq_tol(o.ds_A_mps[0][0], -0.001 / p.tau_release_s, 1e-15);
     ck_assert(o.F_A_n[2] == 0.0);
+    /* broad phase: far away, one bound for every point; the bound is tight (a corner straight below the
+     * CoM at exactly its distance still touches) */
+    pose = pose_at(0.0, 0.0, 3.0);
+    ck_assert_int_eq(amigo_contact_eval(&p, &g, b, &pose, (const double(*)[3])st, &o), AMIGO_OK);
+    double bound = fmax(amigo_v3_norm(g.r_corner_B_m[0]), amigo_v3_norm(g.r_sphere_B_m) + g.sphere_radius_m);
+    ck_assert_double_eq_tol(o.depth_m[0], bound - 3.0, 1e-12);
+    ck_assert_double_eq_tol(o.depth_m[AMIGO_CONTACT_SPHERE], bound - 3.0, 1e-12);
+    ck_assert_double_eq_tol(o.ds_A_mps[0][0], -0.001 / p.tau_release_s, 1e-15);
+    amigo_contact_shape g1;
+    memset(&g1, 0, sizeof g1);
+    g1.n_corners = 1;
+    amigo_v3_set(g1.r_corner_B_m[0], 0.0, 0.0, -0.1);
+    pose = pose_at(0.0, 0.0, 0.1 - 1e-6);
+    ck_assert_int_eq(amigo_contact_eval(&p, &g1, b, &pose, (const double(*)[3])st, &o), AMIGO_INFO_CONTACT);
+    ck_assert_double_eq_tol(o.depth_m[0], 1e-6, 1e-15);
+    ck_assert(isinf(o.depth_m[AMIGO_CONTACT_SPHERE])); /* unused slot */
+    pose = pose_at(0.0, 0.0, 0.1 + 1e-6);
+    ck_assert_int_eq(amigo_contact_eval(&p, &g1, b, &pose, (const double(*)[3])st, &o), AMIGO_OK);
     amigo_bvh_destroy(b);
     body_mesh_free(&s);
 }
