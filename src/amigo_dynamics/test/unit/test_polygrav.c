@@ -18,8 +18,9 @@
  *    from the surface: truncation ~ (h/d)^2 ~ 1e-6, round-off ~ eps U / (h |g|) ~ 1e-11, so 1e-5
  *    relative to |g| (|H|); the finite-difference Jacobian of g is symmetric to the same tolerance.
  *  - Fast kernels (4-point batch and one-point) vs scalar reference: 1e-12 relative (issue 3) on random
- *    points near and far (up to ~20 body radii: beyond that the edge and face sums cancel like
- *    (r/R)^2 and any two double-precision evaluations in different orders drift apart), and on
+ *    points near and far (up to 10 body radii: the edge and face sums cancel like (r/R)^2, so any two
+ *    double-precision evaluations that round differently drift apart with distance; measured on
+ *    itokawa_1622: <= 3e-13 at 10 R, ~1e-12 at 20 R, ~1e-11 at 50 R), and on
  *    vertices, edge midpoints and face centroids (there U, g only at edges/vertices: H diverges at an
  *    edge and the regularised value depends on how the 1e-14 on-edge test rounds). The kernel's own
  *    log/atan2 against libm: 2 ulp (4.5e-16).
@@ -389,12 +390,12 @@ START_TEST(fast_matches_scalar_reference)
     double com[3];
     amigo_polygrav_com(g, com);
     for (int i = 0; i < N; ++i) {
-        /* near the surface: a vertex pushed in/out by up to 5 %; far: up to 20 body radii; some on vertices */
+        /* near the surface: a vertex pushed in/out by up to 5 %; far: up to 10 body radii; some on vertices */
         size_t v = (size_t)(urand(&seed) * (double)s.n_vertices);
         const double *x = s.v_PO_A_m + 3 * v;
         double fac;
         if (i % 3 == 0) fac = 0.95 + 0.1 * urand(&seed);
-        else if (i % 3 == 1) fac = 1.0 + 20.0 * urand(&seed);
+        else if (i % 3 == 1) fac = 1.0 + 9.0 * urand(&seed);
         else fac = (i % 6 == 2) ? 1.0 : 0.5 + urand(&seed);
         for (int j = 0; j < 3; ++j) P[3 * i + j] = com[j] + fac * (x[j] - com[j]) + (i % 6 == 2 ? 0.0 : 5.0 * (urand(&seed) - 0.5));
     }
@@ -468,7 +469,7 @@ START_TEST(itokawa_q64_fast_vs_ref_and_surface)
             case 2: P[3 * i + j] = (a + b + c) / 3.0; break;             /* on a face */
             case 3: P[3 * i + j] = com[j] + 1.01 * ((a + b + c) / 3.0 - com[j]); break; /* just outside */
             case 4: P[3 * i + j] = com[j] + 0.9 * (a - com[j]); break;   /* inside */
-            default: P[3 * i + j] = com[j] + (2.0 + 18.0 * urand(&seed)) * (a - com[j]); break; /* far */
+            default: P[3 * i + j] = com[j] + (2.0 + 8.0 * urand(&seed)) * (a - com[j]); break; /* far */
             }
         }
     }
