@@ -57,7 +57,9 @@ amigo_status amigo_shape_load(const char *path, const amigo_shape_load_opts *opt
 
 /**
  * Build and validate a mesh from arrays (copied). Vertices in metres; faces zero-based.
- * @return as amigo_shape_load()
+ * Messages read "<arrays>:face <k>: <problem>" (k one-based).
+ * @return as amigo_shape_load(), plus AMIGO_ERR_NONFINITE (a coordinate) and AMIGO_ERR_RANGE (an index
+ *         >= n_vertices, or more than 2^32 - 1 vertices)
  */
 amigo_status amigo_shape_from_arrays(size_t n_vertices, const double *v_PO_A_m, size_t n_faces,
                                      const uint32_t *faces, int flip_inward, amigo_shape *out,
@@ -75,9 +77,10 @@ typedef struct amigo_shape_massprops {
 } amigo_shape_massprops;
 
 /**
- * Volume, centre of mass and inertia at constant density.
+ * Volume, centre of mass and inertia at constant density (sum of signed tetrahedra).
  * @param density_kgm3 [kg/m^3] > 0
- * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE (density), AMIGO_ERR_RANGE (density <= 0 or
+ *         volume <= 0), AMIGO_ERR_PARAM (fewer than 4 vertices or faces)
  */
 amigo_status amigo_shape_massprops_compute(const amigo_shape *s, double density_kgm3, amigo_shape_massprops *out);
 
@@ -88,8 +91,11 @@ typedef struct amigo_shape_degree2 {
 } amigo_shape_degree2;
 
 /**
- * Degree-2 coefficients of the constant-density mesh for reference radius @p r_ref_m (> 0).
- * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE
+ * Degree-2 coefficients of the constant-density mesh for reference radius @p r_ref_m (> 0), from the
+ * second moments about the centre of mass: C20 = (<z^2> - (<x^2> + <y^2>)/2)/R^2, C21 = <xz>/R^2,
+ * S21 = <yz>/R^2, C22 = (<x^2> - <y^2>)/(4 R^2), S22 = <xy>/(2 R^2) (Kaula's unnormalised convention).
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE (radius), AMIGO_ERR_RANGE (radius <= 0 or
+ *         volume <= 0), AMIGO_ERR_PARAM (fewer than 4 vertices or faces)
  */
 amigo_status amigo_shape_degree2_compute(const amigo_shape *s, double r_ref_m, amigo_shape_degree2 *out);
 

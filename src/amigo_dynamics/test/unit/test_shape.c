@@ -339,6 +339,11 @@ START_TEST(from_arrays_validation)
     ck_assert_int_eq(amigo_shape_from_arrays(8, NULL, 12, f, 0, &s, &eb), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_shape_from_arrays(8, v, 12, NULL, 0, &s, &eb), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_shape_from_arrays(8, v, 12, f, 0, NULL, &eb), AMIGO_ERR_NULL);
+#if SIZE_MAX > UINT32_MAX
+    /* counts beyond 32-bit indices are refused before the arrays are read */
+    ck_assert_int_eq(amigo_shape_from_arrays((size_t)UINT32_MAX + 1, v, 12, f, 0, &s, &eb), AMIGO_ERR_RANGE);
+    ck_assert_ptr_nonnull(strstr(eb.msg, "too many"));
+#endif
     double vn[24];
     memcpy(vn, v, sizeof vn);
     vn[7] = NAN;
