@@ -18,6 +18,11 @@
  *   angle is atan(0.05 / 0.0876) = 29.7 deg; the side-resting tilt (sphere and one cube edge down) is the
  *   closed form 38.62 deg of side_rest_tilt_deg(), matched to 0.01 deg (the micrometre sinkage moves it
  *   by ~1e-5 deg).
+ * - rest on Itokawa (itokawa_1622 mesh, polyhedral gravity at the body's GM, spin 12.132 h about +z
+ *   through the CoM): a robot set down upright on a face whose slope to the local effective gravity
+ *   (gravity + centrifugal) is 10-25 deg (the largest such face; friction angle 31 deg) stays there for 100 s: CoM displacement relative to A
+ *   < 1 mm, attitude relative to the surface frame < 0.01 deg, speed < 1e-6 m/s. Exercises eq 1's
+ *   rotating frame with the inertial body rates (a robot at rest in A spins at omega_AN in N).
  * Every negative status of every public function is exercised. */
 #include <check.h>
 #include <math.h>
@@ -25,7 +30,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/integrator.h"
+#include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/rigidbody.h"
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
@@ -451,6 +459,93 @@ START_TEST(tip_over_with_large_tilt)
 }
 END_TEST
 
+START_TEST(rest_on_itokawa)
+{
+    const amigo_body_info *bi = amigo_body_find("itokawa_1622");
+    ck_assert_ptr_nonnull(bi);
+    amigo_shape sh;
+    amigo_errbuf eb = {{0}};
+    ck_assert_msg(amigo_body_load_shape(bi, NULL, &sh, &eb) >= 0, "%s", eb.msg);
+    double rho;
+    ck_assert_int_eq(amigo_polygrav_density_for_gm(&sh, bi->gm_m3s2, &rho), AMIGO_OK);
+    amigo_polygrav *pg = NULL;
+    ck_assert_int_eq(amigo_polygrav_create(&sh, rho, &pg), AMIGO_OK);
+    amigo_bvh *b = NULL;
+    ck_assert_int_eq(amigo_bvh_create(&sh, &b), AMIGO_OK);
+    sim s;
+    s.p = amigo_robot_params_default();
+    memset(&s.w, 0, sizeof s.w);
+    s.w.gravity = amigo_polygrav_field(pg);
+    s.w.terrain = b;
+    s.w.omega_AN_A_radps[2] = 2.0 * AMIGO_PI / bi->period_s;
+    ck_assert_int_eq(amigo_polygrav_com(pg, s.w.r_CO_A_m), AMIGO_OK);
+    s.u = amigo_robot_input_zero();
+    /* a large face with a gentle slope to the effective gravity */
+    uint32_t best = UINT32_MAX;
+    double best_area = 0.0, best_slope = 0.0;
+    for (uint32_t f = 0; f < sh.n_faces; ++f) {
+        double v[9], n[3], c[3], e1[3], e2[3], cr[3];
+        ck_assert_int_eq(amigo_bvh_face(b, f, v, n), AMIGO_OK);
+        for (int k = 0; k < 3; ++k) c[k] = (v[k] + v[3 + k] + v[6 + k]) / 3.0;
+        amigo_v3_sub(e1, v + 3, v);
+        amigo_v3_sub(e2, v + 6, v);
+        amigo_v3_cross(cr, e1, e2);
+        double area = 0.5 * amigo_v3_norm(cr);
+        amigo_field_sample fs;
+        ck_assert_int_eq(amigo_field_eval(&s.w.gravity, c, &fs), AMIGO_OK);
+        double rc[3], wxr[3], wxwxr[3], geff[3];
+        amigo_v3_sub(rc, c, s.w.r_CO_A_m);
+        amigo_v3_cross(wxr, s.w.omega_AN_A_radps, rc);
+        amigo_v3_cross(wxwxr, s.w.omega_AN_A_radps, wxr);
+        amigo_v3_sub(geff, fs.g_A_mps2, wxwxr);
+        double slope = acos(-amigo_v3_dot(geff, n) / amigo_v3_norm(geff)) * 180.0 / AMIGO_PI;
+        if (slope > 10.0 && slope < 25.0 && area > best_area) { best = f; best_area = area; best_slope = slope; }
+    }
+    ck_assert_uint_ne(best, UINT32_MAX);
+    ck_assert(best_slope > 10.0); /* a real slope: friction (mu = 0.6, 31 deg) must hold it */
+    double v[9], n[3], c[3];
+    ck_assert_int_eq(amigo_bvh_face(b, best, v, n), AMIGO_OK);
+    for (int k = 0; k < 3; ++k) c[k] = (v[k] + v[3 + k] + v[6 + k]) / 3.0;
+    double q_AS[4];
+    amigo_surface_point sp;
+    ck_assert_int_eq(amigo_surface_frame(b, c, q_AS, &sp), AMIGO_OK);
+    const double zb = 0.0376290517099 + 0.05;
+    double y[AMIGO_ROBOT_NY], r0[3];
+    amigo_v3_axpy(r0, c, zb, n);
+    init_state(y, r0, q_AS);
+    /* at rest in A: inertial body rate = the asteroid's spin, in body axes */
+    amigo_q_rotate_inv(y + AMIGO_ROBOT_Y_W, q_AS, s.w.omega_AN_A_radps);
+    amigo_ode *o = make_ode(&s, 0.005);
+    ck_assert_int_eq(amigo_ode_reset(o, 0.0, y), AMIGO_OK);
+    double y50[AMIGO_ROBOT_NY];
+    advance(o, 50.0, y50);
+    memcpy(y, y50, sizeof y);
+    advance(o, 100.0, y);
+    double dr[3];
+    amigo_v3_sub(dr, y + AMIGO_ROBOT_Y_R, r0);
+    /* attitude relative to the surface frame */
+    double qc[4], qd[4];
+    amigo_q_conj(qc, q_AS);
+    amigo_q_mul(qd, qc, y + AMIGO_ROBOT_Y_Q);
+    double ang = 2.0 * atan2(sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2]), fabs(qd[3])) * 180.0 / AMIGO_PI;
+    double creep[3];
+    amigo_v3_sub(creep, y + AMIGO_ROBOT_Y_R, y50 + AMIGO_ROBOT_Y_R);
+    if (getenv("BODY_DEBUG"))
+        fprintf(stderr, "itokawa face %u slope %.2f deg area %.0f m^2: moved %.3e m, creep 50..100 s %.3e m, "
+                        "attitude %.3e deg, v %.3e m/s\n",
+                best, best_slope, best_area, amigo_v3_norm(dr), amigo_v3_norm(creep), ang,
+                amigo_v3_norm(y + AMIGO_ROBOT_Y_V));
+    ck_assert_msg(amigo_v3_norm(dr) < 1e-3, "moved %.3e m", amigo_v3_norm(dr));
+    ck_assert_msg(amigo_v3_norm(creep) < 1e-6, "creep %.3e m", amigo_v3_norm(creep));
+    ck_assert_msg(ang < 0.01, "attitude %.3e deg", ang);
+    ck_assert(amigo_v3_norm(y + AMIGO_ROBOT_Y_V) < 1e-6);
+    amigo_ode_destroy(o);
+    amigo_bvh_destroy(b);
+    amigo_polygrav_destroy(pg);
+    amigo_shape_free(&sh);
+}
+END_TEST
+
 START_TEST(negative_statuses)
 {
     amigo_robot_params p = amigo_robot_params_default();
@@ -582,6 +677,7 @@ int main(void)
     tcase_add_test(tc, rest_below_friction_angle);
     tcase_add_test(tc, slide_above_friction_angle);
     tcase_add_test(tc, tip_over_with_large_tilt);
+    tcase_add_test(tc, rest_on_itokawa);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
