@@ -8,6 +8,8 @@
 #include <time.h>
 
 #include "amigo_dynamics/bvh.h"
+#include "amigo_dynamics/contact.h"
+#include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
@@ -17,7 +19,8 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: amigo_bench_surface [--shape FILE] [--units km|m] [--zero-based] [--n N] [--seed S]\n"
             "  Times amigo_surface_closest / _raycast / _inside on N random points (default 100000) near and\n"
-            "  around the mesh, and a brute-force closest point over every face for comparison.\n"
+            "  around the mesh, a brute-force closest point over every face for comparison, and the\n"
+            "  contact evaluation (contact.h) of the AMIGO robot on and above the surface.\n"
             "  default shape: %s/shapes/itokawa_gaskell_q64_24578v_49152f_km_clean.obj (km, one-based)\n",
             AMIGO_DATA_DIR);
 }
@@ -203,6 +206,40 @@ int main(int argc, char **argv)
     printf("  brute force closest:     %8.3f us per query (%ld points), speed-up %.0fx\n", 1e6 * t_brute, nb,
            t_brute / t_closest);
     printf("  max |BVH - brute force| distance: %.3e m\n", maxdiff);
+    /* contact evaluation for the AMIGO robot (robot.h defaults): set down upright 0.1 mm deep on the
+     * face nearest a vertex, and in flight 10 m above it (broad phase) */
+    {
+        amigo_robot_params rp = amigo_robot_params_default();
+        double s_spring[AMIGO_CONTACT_MAX_POINTS][3];
+        memset(s_spring, 0, sizeof s_spring);
+        double t_on = 0.0, t_fly = 0.0;
+        long n_sites = 200, reps = 50;
+        size_t n_active = 0;
+        for (long i = 0; i < n_sites; ++i) {
+            size_t v = (size_t)(urand(&seed) * (double)s.n_vertices);
+            double q_AS[4];
+            amigo_surface_point sp;
+            amigo_surface_frame(b, &s.v_PO_A_m[3 * v], q_AS, &sp);
+            amigo_contact_pose pose;
+            memset(&pose, 0, sizeof pose);
+            memcpy(pose.q_AB, q_AS, sizeof q_AS);
+            amigo_v3_axpy(pose.r_BO_A_m, sp.p_PO_A_m, 0.0876290517099 - 1e-4, sp.n_A);
+            amigo_contact_output co;
+            t0 = now_s();
+            for (long k = 0; k < reps; ++k) amigo_contact_eval(&rp.contact, &rp.contact_shape, b, &pose, (const double(*)[3])s_spring, &co);
+            t_on += now_s() - t0;
+            n_active += co.n_active;
+            amigo_v3_axpy(pose.r_BO_A_m, sp.p_PO_A_m, 10.0, sp.n_A);
+            t0 = now_s();
+            for (long k = 0; k < reps; ++k) amigo_contact_eval(&rp.contact, &rp.contact_shape, b, &pose, (const double(*)[3])s_spring, &co);
+            t_fly += now_s() - t0;
+        }
+        printf("contact (AMIGO robot, %ld sites):\n", n_sites);
+        printf("  on the surface (%.1f points active on average): %8.3f us per evaluation\n",
+               (double)n_active / (double)n_sites, 1e6 * t_on / (double)(n_sites * reps));
+        printf("  10 m above it (broad phase):                %8.3f us per evaluation\n",
+               1e6 * t_fly / (double)(n_sites * reps));
+    }
     printf("(checksum %.6e %.6e)\n", sum, bsum);
     free(pts);
     free(dirs);
