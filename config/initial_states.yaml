@@ -1,15 +1,19 @@
 # Initial states of the simulated robots (dynamics node, private namespace ~initial/<robot>/), SI.
-# Frames: position and velocity of the robot's CoM in asteroid_fixed (velocity relative to the rotating
-# frame); q_AB maps base_link into asteroid_fixed, scalar last; omega_BA_B is the body rate relative to
-# asteroid_fixed in base_link axes; wheel speed relative to the body.
-# Positions: robots 5 m apart in x near Itokawa's north pole region (z = 110 m: the shape's semi-axis
-# along the pole is ~105 m). Until the contact model is wired in (robot.h) the node holds the CoM here.
+# Either
+#   surface_site_m: [x, y, z] + clearance_m: the robot starts upright at rest on the surface point nearest
+#     to the site (asteroid_fixed, shape-file frame), base_link z along the outward normal (q_AB = q_AS of
+#     the local surface frame), its lowest cube corner clearance_m above the surface;
+# or
+#   position_m, velocity_mps (relative to the rotating frame), q_AB (base_link -> asteroid_fixed, scalar
+#   last), omega_BA_B_radps (body rate relative to asteroid_fixed, base_link axes).
+# And always wheel_speed_radps (relative to the body).
+# Sites: a ring near Itokawa's north pole region (z up to the mesh's extent; projected to the surface).
 initial:
-  amigo_1: {position_m: [0.0, 0.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
-  amigo_2: {position_m: [5.0, 0.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
-  amigo_3: {position_m: [10.0, 0.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
-  amigo_4: {position_m: [15.0, 0.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
-  amigo_5: {position_m: [-5.0, 0.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
-  amigo_6: {position_m: [-10.0, 0.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
-  amigo_7: {position_m: [0.0, 5.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
-  amigo_8: {position_m: [0.0, -5.0, 110.0], velocity_mps: [0, 0, 0], q_AB: [0, 0, 0, 1], omega_BA_B_radps: [0, 0, 0], wheel_speed_radps: 0.0}
+  amigo_1: {surface_site_m: [20.0, 0.0, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}
+  amigo_2: {surface_site_m: [14.1, 14.1, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}
+  amigo_3: {surface_site_m: [0.0, 20.0, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}
+  amigo_4: {surface_site_m: [-14.1, 14.1, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}
+  amigo_5: {surface_site_m: [-20.0, 0.0, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}
+  amigo_6: {surface_site_m: [-14.1, -14.1, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}
+  amigo_7: {surface_site_m: [-0.0, -20.0, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}
+  amigo_8: {surface_site_m: [14.1, -14.1, 200.0], clearance_m: 0.002, wheel_speed_radps: 0.0}

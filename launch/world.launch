@@ -10,6 +10,8 @@
   <param name="/use_sim_time" value="true"/>
   <node name="dynamics" pkg="amigo_dynamics" type="dynamics_node" required="true" output="screen">
     <rosparam file="$(find amigo)/config/dynamics.yaml" command="load"/>
+    <rosparam file="$(find amigo)/config/actuators.yaml" command="load" ns="actuators"/>
+    <rosparam file="$(find amigo)/config/contact.yaml" command="load" ns="contact"/>
     <rosparam file="$(arg initial_states)" command="load"/>
     <param name="n_robots" value="$(arg n_robots)"/>
     <param name="body" value="$(arg body)"/>

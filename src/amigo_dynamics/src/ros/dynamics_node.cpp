@@ -1,14 +1,13 @@
 // The dynamics (world simulator) node: N robots on one asteroid (issue 4 item 6).
 //
-// A shim (GUIDE.md 4): the physics is the amigo_dynamics core's; this file reads parameters, validates
-// every input, steps the core on a wall timer (faster than real time by ~real_time_factor), and
-// publishes /clock, per robot odom / wheel_state / nozzle_state / contact / joint_states, TF
-// asteroid_inertial -> asteroid_fixed -> <robot>/base_link and /diagnostics. Topics: docs/ros_api.md.
-//
-// Core status: mass properties come from each robot's URDF (robot_description, prefixed) through
-// amigo_urdf; attitude is the gyrostat of rigidbody.h integrated by integrator.h. The translational /
-// contact model (robot.h, contact.h) is wired in as it lands; until then the CoM is held at its initial
-// position in asteroid_fixed (diagnostics note "translation": "held").
+// A shim (GUIDE.md 4): the physics is the amigo_dynamics core's (robot.h: rotating-frame translation,
+// gyrostat attitude, the 8 nozzles, gravity-gradient torque, regolith contact; integrator.h: RK4;
+// polygrav.h gravity; bvh.h terrain; bodies.h the asteroid). This file reads the parameters, builds the
+// world once, validates every input, holds the latest valid command over each step, steps the core on a
+// wall timer (faster than real time by ~real_time_factor) and publishes /clock, per robot odom /
+// wheel_state / nozzle_state / contact / joint_states, TF asteroid_inertial -> asteroid_fixed ->
+// <robot>/base_link, and /diagnostics. Topics and parameters: docs/ros_api.md.
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,64 +16,57 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "dynamics_convert.h"
+#include "gravity_cache.h"
 #include "shim_util.h"
 
 extern "C" {
+#include "amigo_dynamics/bodies.h"
+#include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/integrator.h"
-#include "amigo_dynamics/rigidbody.h"
+#include "amigo_dynamics/orbit.h"
+#include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/robot.h"
+#include "amigo_dynamics/shape.h"
+#include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/urdf_model.h"
 }
 
 namespace amigo_ros {
 
-namespace {
-constexpr size_t kNy = 9;  // q_NB(4), omega_BN_B(3), wheel speed, wheel angle
-
-struct RhsCtx {
-    const amigo_gyrostat_params *gp;
-    double L_B_nm[3];
-    double tau_motor_nm;
-};
-
-int gyro_rhs(double, const double *y, double *ydot, void *user) {
-    const RhsCtx *c = static_cast<const RhsCtx *>(user);
-    double dw = 0;
-    if (amigo_gyrostat_deriv(c->gp, y, y + 4, y[7], c->tau_motor_nm, c->L_B_nm, ydot, ydot + 4, &dw) != AMIGO_OK)
-        return -1;
-    ydot[7] = dw;
-    ydot[8] = y[7];  // wheel angle (for the wheel joint only)
-    return 0;
-}
-
-void renormalise(double, double *y, void *) {
-    const double n = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + y[3] * y[3]);
-    if (n > 0)
-        for (int i = 0; i < 4; ++i) y[i] /= n;
-}
-}  // namespace
-
-/** One simulated robot: model, core state, latest validated inputs, publishers. */
+/** One simulated robot: core parameters, held input, integrator, latest validated commands, pubs/subs. */
 struct SimRobot {
     std::string name, base;  // "amigo_1", "amigo_1/base_link"
-    amigo_urdf_model model{};
-    amigo_gyrostat_params gp{};
-    RhsCtx ctx{};
+    amigo_robot_params p{};
+    amigo_robot_input u{};
+    GravityCache gravity;
+    amigo_robot_world w_local{};  // the world with this robot's gravity cache
     std::unique_ptr<amigo_ode, void (*)(amigo_ode *)> ode{nullptr, amigo_ode_destroy};
-    double y[kNy] = {0};
-    double r_BA_A_m[3] = {0}, v_BA_A_mps[3] = {0};
-    // inputs (validated) with their sim receive time
-    Latest<geometry_msgs::WrenchStamped> wrench;
+    double y[AMIGO_ROBOT_NY] = {0};
+    double wheel_angle_rad = 0;  // visualisation only (wheel_joint); not a dynamic state
     Latest<amigo_msgs::WheelState> wheel_cmd;
     Latest<amigo_msgs::NozzleState> nozzle_cmd;
-    bool inputs_stale = true;
-    ros::Subscriber sub_wrench, sub_wheel, sub_nozzle;
+    bool stale = true;
+    bool was_in_contact = false;
+    uint32_t touchdowns = 0;
+    ros::Subscriber sub_wheel, sub_nozzle;
     ros::Publisher pub_odom, pub_wheel, pub_nozzle, pub_contact, pub_joint;
 };
 
+namespace {
+int robot_rhs(double, const double *y, double *ydot, void *user) {
+    const SimRobot *r = static_cast<const SimRobot *>(user);
+    return amigo_robot_deriv(&r->p, &r->w_local, &r->u, y, ydot, nullptr) < 0 ? -1 : 0;
+}
+void robot_project(double, double *y, void *user) {
+    const SimRobot *r = static_cast<const SimRobot *>(user);
+    amigo_robot_project(&r->p, &r->w_local, y);
+}
+}  // namespace
+
 class DynamicsShim {
 public:
-    DynamicsShim(ros::NodeHandle &nh, ros::NodeHandle &pnh) : nh_(nh) {
-        // ---- parameters (all before anything is advertised) ----
+    DynamicsShim(ros::NodeHandle &nh, ros::NodeHandle &pnh) {
+        // ---- parameters and the world (all before anything is advertised) ----
         const int n = param_int(pnh, "n_robots", 1, 64);
         std::string prefix = "amigo_";
         pnh.getParam("robot_name_prefix", prefix);  // a naming convention, not a physical parameter
@@ -82,70 +74,160 @@ public:
         rtf_ = param_positive(pnh, "real_time_factor");
         publish_period_s_ = param_positive(pnh, "publish_period_s");
         cmd_timeout_s_ = param_positive(pnh, "cmd_timeout_s");
-        spin_period_s_ = param_positive(pnh, "spin_period_s");
-        body_ = param_string(pnh, "body");
-        max_force_n_ = param_positive(pnh, "limits/max_force_n");
-        max_torque_nm_ = param_positive(pnh, "limits/max_torque_nm");
-        max_wheel_torque_nm_ = param_positive(pnh, "limits/max_wheel_torque_nm");
-        omega_AN_z_ = 2.0 * M_PI / spin_period_s_;
+        h_s_ = param_positive(pnh, "integrator/h_s");
+        recenter_m_ = param_positive(pnh, "gravity/recenter_m");
+        gravity_gradient_ = param_bool(pnh, "gravity/gradient_torque");
+        make_world(pnh);
         for (int i = 0; i < n; ++i) robots_.emplace_back(make_robot(nh, pnh, prefix + std::to_string(i + 1)));
 
         // ---- advertise, subscribe, start ----
         diag_.init(nh, "amigo_dynamics", "world");
-        diag_.note("translation", "held at the initial position (robot.h not wired yet)");
         diag_.note("body", body_);
         clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
         tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
         for (auto &r : robots_) connect(nh, *r);
+        wall0_ = std::chrono::steady_clock::now();
         timer_ = nh.createWallTimer(ros::WallDuration(dt_s_ / rtf_), &DynamicsShim::step, this);
-        ROS_INFO("dynamics: %zu robot(s) on %s, dt %.4g s, %.4g x real time", robots_.size(), body_.c_str(), dt_s_,
-                 rtf_);
+        ROS_INFO("dynamics: %zu robot(s) on %s (%zu faces), dt %.4g s, RK4 h %.4g s, %.4g x real time",
+                 robots_.size(), body_.c_str(), n_faces_, dt_s_, h_s_, rtf_);
+    }
+
+    ~DynamicsShim() {
+        robots_.clear();
+        amigo_bvh_destroy(bvh_);
+        amigo_polygrav_destroy(grav_);
+        if (shape_loaded_) amigo_shape_free(&shape_);
     }
 
 private:
+    static bool param_bool(const ros::NodeHandle &pnh, const std::string &key) {
+        bool b;
+        if (!pnh.getParam(key, b)) fatal(pnh, "required parameter '" + pnh.resolveName(key) + "' (bool) is missing");
+        return b;
+    }
+
+    void make_world(ros::NodeHandle &pnh) {
+        body_ = param_string(pnh, "body");
+        const amigo_body_info *b = amigo_body_find(body_.c_str());
+        if (!b) fatal(pnh, "unknown body '" + body_ + "' (bodies.h)");
+        amigo_errbuf eb{};
+        require_ok(pnh, amigo_body_load_shape(b, nullptr, &shape_, &eb), std::string("amigo_body_load_shape: ") + eb.msg);
+        shape_loaded_ = true;
+        n_faces_ = shape_.n_faces;
+        double rho = 0;
+        require_ok(pnh, amigo_polygrav_density_for_gm(&shape_, b->gm_m3s2, &rho), "amigo_polygrav_density_for_gm");
+        require_ok(pnh, amigo_polygrav_create(&shape_, rho, &grav_), "amigo_polygrav_create");
+        require_ok(pnh, amigo_bvh_create(&shape_, &bvh_), "amigo_bvh_create");
+        amigo_shape_massprops mp;
+        require_ok(pnh, amigo_shape_massprops_compute(&shape_, rho, &mp), "amigo_shape_massprops_compute");
+        world_.gravity = amigo_polygrav_field(grav_);
+        world_.terrain = bvh_;
+        require_ok(pnh, amigo_orbit_spin_from_period(b->period_s, world_.omega_AN_A_radps), "amigo_orbit_spin_from_period");
+        for (int i = 0; i < 3; ++i) world_.r_CO_A_m[i] = mp.com_PO_A_m[i];
+        // actuator limits: the same file as the actuator bridge (config/actuators.yaml in ~actuators)
+        const ros::NodeHandle act(pnh, "actuators");
+        thrust_max_n_ = param_positive(act, "thrust_n");
+        isp_s_ = param_positive(act, "isp_s");
+        wheel_torque_max_nm_ = param_positive(act, "wheel_max_torque_nm");
+        wheel_speed_max_radps_ = param_positive(act, "wheel_max_speed_radps");
+        tol_ = param_double(act, "cmd_tolerance_rel");
+        if (!(tol_ >= 0 && tol_ < 0.1)) fatal(pnh, "actuators/cmd_tolerance_rel must be in [0, 0.1)");
+        // regolith (config/contact.yaml in ~contact)
+        const ros::NodeHandle c(pnh, "contact");
+        contact_ = amigo_contact_params_default();
+        contact_.K_cube_npm = param_double(c, "K_cube_npm");
+        contact_.C_cube_nspm = param_double(c, "C_cube_nspm");
+        contact_.K_sphere_npm = param_double(c, "K_sphere_npm");
+        contact_.C_sphere_nspm = param_double(c, "C_sphere_nspm");
+        contact_.mu = param_double(c, "mu");
+        contact_.kt_over_k = param_double(c, "kt_over_k");
+        contact_.ct_over_c = param_double(c, "ct_over_c");
+        contact_.tau_release_s = param_double(c, "tau_release_s");
+        require_ok(pnh, amigo_contact_params_validate(&contact_), "amigo_contact_params_validate");
+    }
+
     std::unique_ptr<SimRobot> make_robot(ros::NodeHandle &nh, ros::NodeHandle &pnh, const std::string &name) {
         auto r = std::make_unique<SimRobot>();
         r->name = name;
         r->base = name + "/base_link";
-        // mass properties: the robot's own (prefixed) URDF, loaded by launch/robot.launch
+        // mass properties and geometry: the robot's own (prefixed) URDF, loaded by launch/robot.launch
         std::string xml;
         const std::string key = "/" + name + "/robot_description";
         if (!nh.getParam(key, xml)) fatal(pnh, "required parameter '" + key + "' (the robot's URDF) is missing");
+        amigo_urdf_model m{};
         amigo_errbuf eb{};
-        const amigo_status s = amigo_urdf_model_load_string(xml.c_str(), (name + "/").c_str(), &r->model, &eb);
+        const amigo_status s = amigo_urdf_model_load_string(xml.c_str(), (name + "/").c_str(), &m, &eb);
         if (s != AMIGO_OK) fatal(pnh, key + ": " + amigo_status_str(s) + ": " + eb.msg);
-        r->gp = amigo_gyrostat_params_default();
-        for (int i = 0; i < 9; ++i) r->gp.J_B_kgm2[i] = r->model.J_C_B_kgm2[i];
-        r->gp.J_wheel_kgm2 = r->model.J_wheel_kgm2;
-        for (int i = 0; i < 3; ++i) r->gp.wheel_axis_B[i] = r->model.wheel_axis_B[i];
-        require_ok(pnh, amigo_gyrostat_params_validate(&r->gp), "amigo_gyrostat_params_validate (" + name + ")");
+        amigo_robot_params &p = r->p;
+        p = amigo_robot_params_default();
+        p.mass_kg = m.mass_kg;
+        for (int i = 0; i < 9; ++i) p.J_B_kgm2[i] = m.J_C_B_kgm2[i];
+        p.J_wheel_kgm2 = m.J_wheel_kgm2;
+        // positions relative to the CoM (base_link is at the CoM by construction; subtract the residual)
+        auto rel = [&](const double a[3], double out[3]) { for (int k = 0; k < 3; ++k) out[k] = a[k] - m.r_CM_B_m[k]; };
+        for (int k = 0; k < 3; ++k) p.wheel_axis_B[k] = m.wheel_axis_B[k];
+        for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) {
+            rel(m.r_nozzle_B_m[i], p.r_nozzle_B_m[i]);
+            for (int k = 0; k < 3; ++k) p.thrust_axis_B[i][k] = m.thrust_axis_B[i][k];
+        }
+        p.contact_shape.n_corners = 8;
+        for (int i = 0; i < 8; ++i) rel(m.cube_corners_B_m[i], p.contact_shape.r_corner_B_m[i]);
+        rel(m.r_sphere_B_m, p.contact_shape.r_sphere_B_m);
+        p.contact_shape.sphere_radius_m = m.sphere_radius_m;
+        p.thrust_max_n = thrust_max_n_;
+        p.isp_s = isp_s_;
+        p.wheel_torque_max_nm = wheel_torque_max_nm_;
+        p.wheel_speed_max_radps = wheel_speed_max_radps_;
+        p.contact = contact_;
+        p.gravity_gradient = gravity_gradient_ ? 1 : 0;
+        require_ok(pnh, amigo_robot_params_validate(&p), "amigo_robot_params_validate (" + name + ")");
+        r->u = amigo_robot_input_zero();
+        // the world, with this robot's gravity cache (Taylor expansion of the exact field, gravity_cache.h)
+        r->gravity.init(world_.gravity, recenter_m_);
+        r->w_local = world_;
+        r->w_local.gravity = r->gravity.field();
+
         // initial state (physical: required)
+        amigo_robot_state st{};
         const std::string ini = "initial/" + name + "/";
-        double q_AB[4], w_BA_B[3];
-        param_vec(pnh, ini + "position_m", 3, r->r_BA_A_m);
-        param_vec(pnh, ini + "velocity_mps", 3, r->v_BA_A_mps);
-        param_vec(pnh, ini + "q_AB", 4, q_AB);
-        param_vec(pnh, ini + "omega_BA_B_radps", 3, w_BA_B);
-        const double wheel = param_double(pnh, ini + "wheel_speed_radps");
-        const double qn = std::sqrt(q_AB[0] * q_AB[0] + q_AB[1] * q_AB[1] + q_AB[2] * q_AB[2] + q_AB[3] * q_AB[3]);
-        if (!(qn > 0.5 && qn < 2.0)) fatal(pnh, ini + "q_AB is not a unit quaternion");
-        // at t = 0, asteroid_inertial and asteroid_fixed coincide: q_NB = q_AB, omega_BN = omega_BA + omega_AN
-        for (int i = 0; i < 4; ++i) r->y[i] = q_AB[i] / qn;
+        double w_BA_B[3];
+        if (pnh.hasParam(ini + "surface_site_m")) {
+            // upright at rest on the surface nearest to the site: q_AB = q_AS, lowest cube corner at the
+            // surface plus a clearance
+            double site[3], q_AS[4];
+            param_vec(pnh, ini + "surface_site_m", 3, site);
+            const double clearance = param_double(pnh, ini + "clearance_m");
+            amigo_surface_point sp;
+            require_ok(pnh, amigo_surface_frame(bvh_, site, q_AS, &sp), "amigo_surface_frame (" + name + ")");
+            double h = 0;  // CoM height above the lowest corner along body z
+            for (int i = 0; i < 8; ++i) h = std::max(h, -p.contact_shape.r_corner_B_m[i][2]);
+            for (int k = 0; k < 3; ++k) st.r_BO_A_m[k] = sp.p_PO_A_m[k] + sp.n_A[k] * (h + clearance);
+            for (int k = 0; k < 4; ++k) st.q_AB[k] = q_AS[k];
+            for (int k = 0; k < 3; ++k) w_BA_B[k] = 0;
+        } else {
+            param_vec(pnh, ini + "position_m", 3, st.r_BO_A_m);
+            param_vec(pnh, ini + "velocity_mps", 3, st.v_BO_A_mps);
+            param_vec(pnh, ini + "q_AB", 4, st.q_AB);
+            param_vec(pnh, ini + "omega_BA_B_radps", 3, w_BA_B);
+            const double qn = std::sqrt(st.q_AB[0] * st.q_AB[0] + st.q_AB[1] * st.q_AB[1] + st.q_AB[2] * st.q_AB[2] +
+                                        st.q_AB[3] * st.q_AB[3]);
+            if (!(qn > 0.5 && qn < 2.0)) fatal(pnh, ini + "q_AB is not a unit quaternion");
+            for (int k = 0; k < 4; ++k) st.q_AB[k] /= qn;
+        }
+        st.wheel_speed_radps = param_double(pnh, ini + "wheel_speed_radps");
+        // omega_BN = omega_BA + omega_AN (body axes)
         double wAN_B[3];
-        const double wAN_A[3] = {0, 0, omega_AN_z_};
-        q_rotate_inv(r->y, wAN_A, wAN_B);
-        for (int i = 0; i < 3; ++i) r->y[4 + i] = w_BA_B[i] + wAN_B[i];
-        r->y[7] = wheel;
-        r->y[8] = 0;
-        // integrator: fixed-step RK4 at the node step (the paper's method)
+        q_rotate_inv(st.q_AB, world_.omega_AN_A_radps, wAN_B);
+        for (int k = 0; k < 3; ++k) st.omega_BN_B_radps[k] = w_BA_B[k] + wAN_B[k];
+        require_ok(pnh, amigo_robot_state_pack(&st, r->y), "amigo_robot_state_pack");
+
         amigo_ode_params op = amigo_ode_params_default();
         op.method = AMIGO_ODE_RK4;
-        op.n = kNy;
-        op.h_s = dt_s_;
+        op.n = AMIGO_ROBOT_NY;
+        op.h_s = h_s_;
         require_ok(pnh, amigo_ode_params_validate(&op), "amigo_ode_params_validate");
-        r->ctx.gp = &r->gp;
         amigo_ode *o = nullptr;
-        require_ok(pnh, amigo_ode_create(&op, gyro_rhs, nullptr, renormalise, &r->ctx, &o), "amigo_ode_create");
+        require_ok(pnh, amigo_ode_create(&op, robot_rhs, nullptr, robot_project, r.get(), &o), "amigo_ode_create");
         r->ode.reset(o);
         require_ok(pnh, amigo_ode_reset(o, 0.0, r->y), "amigo_ode_reset");
         return r;
@@ -159,8 +241,6 @@ private:
         r.pub_contact = nh.advertise<amigo_msgs::ContactState>(ns + "contact", 10);
         r.pub_joint = nh.advertise<sensor_msgs::JointState>(ns + "joint_states", 10);
         SimRobot *rp = &r;
-        r.sub_wrench = nh.subscribe<geometry_msgs::WrenchStamped>(
-            ns + "wrench_cmd", 10, [this, rp](const geometry_msgs::WrenchStamped::ConstPtr &m) { on_wrench(*rp, *m); });
         r.sub_wheel = nh.subscribe<amigo_msgs::WheelState>(
             ns + "wheel_cmd", 10, [this, rp](const amigo_msgs::WheelState::ConstPtr &m) { on_wheel(*rp, *m); });
         r.sub_nozzle = nh.subscribe<amigo_msgs::NozzleState>(
@@ -172,25 +252,19 @@ private:
         diag_.inc("rejected_" + r.name + "_" + what);
         ROS_WARN_THROTTLE(5.0, "dynamics: %s: rejected %s", r.name.c_str(), what.c_str());
     }
-    void on_wrench(SimRobot &r, const geometry_msgs::WrenchStamped &m) {
-        double F[3], T[3];
-        if (!from_wrench(m, F, T)) return reject(r, "wrench_cmd_nonfinite");
-        if (!m.header.frame_id.empty() && m.header.frame_id != r.base) return reject(r, "wrench_cmd_frame");
-        if (std::sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) > max_force_n_) return reject(r, "wrench_cmd_force_range");
-        if (std::sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]) > max_torque_nm_) return reject(r, "wrench_cmd_torque_range");
-        r.wrench.set(m, ros::Time(t_s_));
-    }
     void on_wheel(SimRobot &r, const amigo_msgs::WheelState &m) {
+        if (!m.header.frame_id.empty() && m.header.frame_id != r.base) return reject(r, "wheel_cmd_frame");
         if (!std::isfinite(m.torque_nm) || !std::isfinite(m.speed_cmd_radps)) return reject(r, "wheel_cmd_nonfinite");
-        if (std::fabs(m.torque_nm) > max_wheel_torque_nm_) return reject(r, "wheel_cmd_torque_range");
+        if (std::fabs(m.torque_nm) > wheel_torque_max_nm_ * (1 + tol_)) return reject(r, "wheel_cmd_torque_range");
         r.wheel_cmd.set(m, ros::Time(t_s_));
     }
     void on_nozzle(SimRobot &r, const amigo_msgs::NozzleState &m) {
+        if (!m.header.frame_id.empty() && m.header.frame_id != r.base) return reject(r, "nozzle_cmd_frame");
         if (!std::isfinite(m.valve_period_s) || !(m.valve_period_s > 0)) return reject(r, "nozzle_cmd_period");
         for (size_t i = 0; i < 8; ++i) {
             if (!std::isfinite(m.on_time_s[i]) || !std::isfinite(m.thrust_n[i])) return reject(r, "nozzle_cmd_nonfinite");
-            if (m.on_time_s[i] < 0 || m.on_time_s[i] > m.valve_period_s * (1 + 1e-9) || m.thrust_n[i] < 0)
-                return reject(r, "nozzle_cmd_range");
+            if (m.on_time_s[i] < 0 || m.on_time_s[i] > m.valve_period_s * (1 + tol_)) return reject(r, "nozzle_cmd_on_time_range");
+            if (m.thrust_n[i] < 0 || m.thrust_n[i] > thrust_max_n_ * (1 + tol_)) return reject(r, "nozzle_cmd_thrust_range");
         }
         r.nozzle_cmd.set(m, ros::Time(t_s_));
     }
@@ -201,27 +275,29 @@ private:
         const ros::Time now(t_s_);
         for (auto &rp : robots_) {
             SimRobot &r = *rp;
-            // stale commands -> safe input (thrusters off, wheel torque 0), as the actuator watchdog does
-            const bool stale_w = !r.wrench.fresh(now, cmd_timeout_s_), stale_m = !r.wheel_cmd.fresh(now, cmd_timeout_s_);
-            for (int i = 0; i < 3; ++i) r.ctx.L_B_nm[i] = 0;
-            r.ctx.tau_motor_nm = 0;
-            if (!stale_w) {
-                const auto &t = r.wrench.value.wrench.torque;
-                r.ctx.L_B_nm[0] = t.x; r.ctx.L_B_nm[1] = t.y; r.ctx.L_B_nm[2] = t.z;
-            }
-            if (!stale_m) r.ctx.tau_motor_nm = r.wheel_cmd.value.torque_nm;
-            const bool stale = stale_w && stale_m;
-            if (stale && !r.inputs_stale) diag_.inc("stale_" + r.name);
-            r.inputs_stale = stale;
-            double t_reached = 0, y[kNy];
+            // the latest valid command, held over the step; stale -> thrusters off, wheel torque 0
+            const bool fresh_n = r.nozzle_cmd.fresh(now, cmd_timeout_s_), fresh_w = r.wheel_cmd.fresh(now, cmd_timeout_s_);
+            r.u = amigo_robot_input_zero();
+            if (fresh_n)
+                for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i)
+                    r.u.thrust_n[i] = std::min(r.nozzle_cmd.value.thrust_n[i], thrust_max_n_);  // within tol_
+            if (fresh_w)
+                r.u.wheel_torque_nm = std::max(-wheel_torque_max_nm_, std::min(wheel_torque_max_nm_, r.wheel_cmd.value.torque_nm));
+            const bool stale = !fresh_n && !fresh_w;
+            if (stale && !r.stale && (r.nozzle_cmd.valid || r.wheel_cmd.valid)) diag_.inc("stale_" + r.name);
+            r.stale = stale;
+            double t_reached = 0, y[AMIGO_ROBOT_NY];
             const amigo_status s = amigo_ode_advance(r.ode.get(), t_next, &t_reached, y, nullptr);
             if (s < 0) {
                 diag_.core_error("ode_advance " + r.name, s);
                 ROS_ERROR_THROTTLE(5.0, "dynamics: %s: integrator: %s (%s)", r.name.c_str(), amigo_status_str(s),
                                    amigo_ode_last_error(r.ode.get()));
-                continue;  // publish nothing for this robot
+                amigo_ode_reset(r.ode.get(), t_next, r.y);  // keep the clock; the state stays at its last good value
+                continue;
             }
-            std::copy(y, y + kNy, r.y);
+            r.wheel_angle_rad = std::remainder(r.wheel_angle_rad + dt_s_ * 0.5 * (r.y[AMIGO_ROBOT_Y_WHEEL] + y[AMIGO_ROBOT_Y_WHEEL]),
+                                               2.0 * M_PI);
+            std::copy(y, y + AMIGO_ROBOT_NY, r.y);
         }
         t_s_ = t_next;
         ++n_steps_;
@@ -234,7 +310,12 @@ private:
         }
         if (t_s_ + 1e-9 >= next_diag_s_) {
             next_diag_s_ += 1.0;
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
             diag_.set("steps", n_steps_);
+            long exact = 0;
+            for (auto &r : robots_) exact += r->gravity.n_exact();
+            diag_.set("gravity_exact_evals", exact);
+            diag_.note("achieved_real_time_factor", std::to_string(wall > 0 ? t_s_ / wall : 0.0));
             diag_.publish(ros::Time(t_s_));
         }
     }
@@ -242,51 +323,104 @@ private:
     void publish() {
         const ros::Time stamp(t_s_);
         std::vector<geometry_msgs::TransformStamped> tfs;
-        // asteroid_inertial -> asteroid_fixed: spin about +z through the CoM
-        double q_NA[4];
-        q_about_z(omega_AN_z_ * t_s_, q_NA);
-        const double zero[3] = {0, 0, 0};
-        tfs.push_back(to_transform(zero, q_NA, stamp, "asteroid_inertial", "asteroid_fixed"));
-        const double q_AN[4] = {-q_NA[0], -q_NA[1], -q_NA[2], q_NA[3]};
-        const double wAN_A[3] = {0, 0, omega_AN_z_};
+        // asteroid_inertial (origin at the asteroid CoM C) -> asteroid_fixed (shape-file frame, origin O):
+        // p_N = R_NA (p_A - r_CO_A), so the translation of O in N is -R_NA r_CO_A
+        double q_NA[4], t_N[3];
+        amigo_robot_q_NA(&world_, t_s_, q_NA);
+        q_rotate(q_NA, world_.r_CO_A_m, t_N);
+        for (double &v : t_N) v = -v;
+        tfs.push_back(to_transform(t_N, q_NA, stamp, "asteroid_inertial", "asteroid_fixed"));
         for (auto &rp : robots_) {
             SimRobot &r = *rp;
+            amigo_robot_state st;
+            amigo_robot_state_unpack(r.y, &st);
+            amigo_robot_output out;
+            double ydot[AMIGO_ROBOT_NY];
+            const amigo_status s = amigo_robot_deriv(&r.p, &r.w_local, &r.u, r.y, ydot, &out);
+            const bool have_out = s >= 0;
+            if (!have_out) {
+                diag_.core_error("robot_deriv " + r.name, s);
+                ROS_ERROR_THROTTLE(5.0, "dynamics: %s: amigo_robot_deriv: %s", r.name.c_str(), amigo_status_str(s));
+                continue;  // publish nothing for this robot
+            }
             RobotKinematics k;
-            std::copy(r.r_BA_A_m, r.r_BA_A_m + 3, k.r_BA_A_m);
-            std::copy(r.v_BA_A_mps, r.v_BA_A_mps + 3, k.v_BA_A_mps);
-            q_mul(q_AN, r.y, k.q_AB);
+            std::copy(st.r_BO_A_m, st.r_BO_A_m + 3, k.r_BA_A_m);
+            std::copy(st.v_BO_A_mps, st.v_BO_A_mps + 3, k.v_BA_A_mps);
+            std::copy(st.q_AB, st.q_AB + 4, k.q_AB);
             double wAN_B[3];
-            q_rotate_inv(k.q_AB, wAN_A, wAN_B);
-            for (int i = 0; i < 3; ++i) k.omega_BA_B_radps[i] = r.y[4 + i] - wAN_B[i];
+            q_rotate_inv(st.q_AB, world_.omega_AN_A_radps, wAN_B);
+            for (int i = 0; i < 3; ++i) k.omega_BA_B_radps[i] = st.omega_BN_B_radps[i] - wAN_B[i];
             r.pub_odom.publish(to_odometry(k, stamp, "asteroid_fixed", r.base));
             tfs.push_back(to_transform(k.r_BA_A_m, k.q_AB, stamp, "asteroid_fixed", r.base));
-            const double tau_m = r.ctx.tau_motor_nm;
-            const double h = r.gp.J_wheel_kgm2 * (r.y[6] + r.y[7]);  // about +z (wheel axis)
-            r.pub_wheel.publish(to_wheel_state(r.y[7], r.wheel_cmd.valid ? r.wheel_cmd.value.speed_cmd_radps : 0.0,
-                                               tau_m, h, false, stamp, r.base));
-            r.pub_joint.publish(to_wheel_joint(r.name + "/wheel_joint", r.y[8], r.y[7], stamp));
+            // wheel: momentum about its axis J_w (a . omega_BN + Omega)
+            double aw = 0;
+            for (int i = 0; i < 3; ++i) aw += r.p.wheel_axis_B[i] * st.omega_BN_B_radps[i];
+            const double h = r.p.J_wheel_kgm2 * (aw + st.wheel_speed_radps);
+            const bool sat = std::fabs(out.wheel_torque_applied_nm - r.u.wheel_torque_nm) > 1e-15;
+            r.pub_wheel.publish(to_wheel_state(st.wheel_speed_radps,
+                                               r.wheel_cmd.valid ? r.wheel_cmd.value.speed_cmd_radps : 0.0,
+                                               out.wheel_torque_applied_nm, h, sat, stamp, r.base));
+            r.pub_joint.publish(to_wheel_joint(r.name + "/wheel_joint", r.wheel_angle_rad, st.wheel_speed_radps, stamp));
             amigo_msgs::NozzleState ns;
-            if (r.nozzle_cmd.fresh(stamp, cmd_timeout_s_)) ns = r.nozzle_cmd.value;  // what is applied
+            if (!r.stale && r.nozzle_cmd.fresh(stamp, cmd_timeout_s_)) ns = r.nozzle_cmd.value;  // what is applied
+            for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) ns.thrust_n[i] = r.u.thrust_n[i];
             ns.header.stamp = stamp;
             ns.header.frame_id = r.base;
+            ns.propellant_used_kg = st.m_prop_used_kg;
             r.pub_nozzle.publish(ns);
-            amigo_msgs::ContactState cs;  // contact model not wired yet: resting, no contact forces
-            cs.header.stamp = stamp;
-            cs.header.frame_id = "asteroid_fixed";
-            r.pub_contact.publish(cs);
+            r.pub_contact.publish(to_contact_state(out, st, r, stamp));
         }
         tf_->sendTransform(tfs);
     }
 
-    ros::NodeHandle nh_;
-    double dt_s_, rtf_, publish_period_s_, cmd_timeout_s_, spin_period_s_, omega_AN_z_;
-    double max_force_n_, max_torque_nm_, max_wheel_torque_nm_;
+    amigo_msgs::ContactState to_contact_state(const amigo_robot_output &out, const amigo_robot_state &st, SimRobot &r,
+                                              const ros::Time &stamp) {
+        amigo_msgs::ContactState cs;
+        cs.header.stamp = stamp;
+        cs.header.frame_id = "asteroid_fixed";
+        const amigo_contact_output &c = out.contact;
+        cs.in_contact = c.n_active > 0;
+        cs.n_points = static_cast<uint32_t>(c.n_active);
+        cs.force_A_n.x = c.F_A_n[0]; cs.force_A_n.y = c.F_A_n[1]; cs.force_A_n.z = c.F_A_n[2];
+        cs.torque_B_nm.x = c.L_B_nm[0]; cs.torque_B_nm.y = c.L_B_nm[1]; cs.torque_B_nm.z = c.L_B_nm[2];
+        double depth = -1e300;
+        bool sticking = c.n_active > 0;
+        for (int i = 0; i < AMIGO_CONTACT_MAX_POINTS; ++i) {
+            depth = std::max(depth, c.depth_m[i]);
+            if (c.active[i]) {
+                geometry_msgs::Point p;
+                p.x = c.p_A_m[i][0]; p.y = c.p_A_m[i][1]; p.z = c.p_A_m[i][2];
+                cs.points_A_m.push_back(p);
+                sticking = sticking && !c.sliding[i];
+            }
+        }
+        cs.max_penetration_m = std::max(0.0, depth);
+        cs.altitude_m = -depth;  // depth <= 0: distance to go of the nearest point
+        cs.sticking = sticking;
+        if (cs.in_contact && !r.was_in_contact) ++r.touchdowns;
+        r.was_in_contact = cs.in_contact;
+        cs.touchdowns = r.touchdowns;
+        (void)st;
+        return cs;
+    }
+
+    double dt_s_ = 0, rtf_ = 0, publish_period_s_ = 0, cmd_timeout_s_ = 0, h_s_ = 0, recenter_m_ = 0;
+    bool gravity_gradient_ = true;
+    double thrust_max_n_ = 0, isp_s_ = 0, wheel_torque_max_nm_ = 0, wheel_speed_max_radps_ = 0, tol_ = 0;
+    amigo_contact_params contact_{};
     std::string body_;
+    amigo_shape shape_{};
+    bool shape_loaded_ = false;
+    size_t n_faces_ = 0;
+    amigo_polygrav *grav_ = nullptr;
+    amigo_bvh *bvh_ = nullptr;
+    amigo_robot_world world_{};
     std::vector<std::unique_ptr<SimRobot>> robots_;
     Diagnostics diag_;
     ros::Publisher clock_pub_;
     std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;  // created after the parameters are valid
     ros::WallTimer timer_;
+    std::chrono::steady_clock::time_point wall0_;
     double t_s_ = 0, next_publish_s_ = 0, next_diag_s_ = 0;
     long n_steps_ = 0;
 };
