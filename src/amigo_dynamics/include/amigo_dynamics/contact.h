@@ -102,6 +102,9 @@ typedef struct amigo_contact_output {
     double p_A_m[AMIGO_CONTACT_MAX_POINTS][3];        /**< [m] contact point (corner / closest surface point), A */
     double n_A[AMIGO_CONTACT_MAX_POINTS][3];          /**< [-] contact normal (outward of the terrain), A */
     size_t n_active;                                  /**< [-] number of active points */
+    int broad_phase;                                  /**< 1 when the robot was far and the point queries were skipped
+                                                           (depth_m then holds a common lower bound on the clearance,
+                                                           CoM altitude minus the robot's reach from its CoM, ~1.01 m) */
 } amigo_contact_output;
 
 /** @return the stated defaults (see the field comments; restitution ~0.5 for both sphere and a flat cube landing). */

@@ -175,6 +175,7 @@ amigo_status amigo_contact_eval(const amigo_contact_params *p, const amigo_conta
     if (st != AMIGO_OK) return st;
     if (d_com > bound * (1.0 + 1e-12) + 1e-9) {
         for (int i = 0; i < AMIGO_CONTACT_MAX_POINTS; ++i) o.depth_m[i] = bound - d_com;
+        o.broad_phase = 1;
         amigo_m33t_mul_v3(o.L_B_nm, dcm, L_A);
         *out = o;
         return AMIGO_OK;

@@ -224,6 +224,7 @@ START_TEST(static_forces)
     pose = pose_at(0.0, 0.0, 3.0);
     ck_assert_int_eq(amigo_contact_eval(&p, &g, b, &pose, (const double(*)[3])st, &o), AMIGO_OK);
     double bound = fmax(amigo_v3_norm(g.r_corner_B_m[0]), amigo_v3_norm(g.r_sphere_B_m) + g.sphere_radius_m);
+    ck_assert_int_eq(o.broad_phase, 1);
     ck_assert_double_eq_tol(o.depth_m[0], bound - 3.0, 1e-12);
     ck_assert_double_eq_tol(o.depth_m[AMIGO_CONTACT_SPHERE], bound - 3.0, 1e-12);
     ck_assert_double_eq_tol(o.ds_A_mps[0][0], -0.001 / p.tau_release_s, 1e-15);
@@ -234,6 +235,7 @@ START_TEST(static_forces)
     pose = pose_at(0.0, 0.0, 0.1 - 1e-6);
     ck_assert_int_eq(amigo_contact_eval(&p, &g1, b, &pose, (const double(*)[3])st, &o), AMIGO_INFO_CONTACT);
     ck_assert_double_eq_tol(o.depth_m[0], 1e-6, 1e-15);
+    ck_assert_int_eq(o.broad_phase, 0);
     ck_assert(isinf(o.depth_m[AMIGO_CONTACT_SPHERE])); /* unused slot */
     pose = pose_at(0.0, 0.0, 0.1 + 1e-6);
     ck_assert_int_eq(amigo_contact_eval(&p, &g1, b, &pose, (const double(*)[3])st, &o), AMIGO_OK);
