@@ -101,7 +101,8 @@ typedef struct amigo_scenario_params {
     double t_max_s;           /**< [s] simulated time limit, > 0 (default 43200) */
     /* mission */
     double dwell_s;           /**< [s] science dwell at each site, >= 0 (default 600) */
-    double liftoff_s;         /**< [s] lift-off burn along body z before the launch turn, > 0 (default 60) */
+    double popup_apex_s;      /**< [s] time from lift-off to the apex of the pop-up in which the robot turns
+                                   to its launch attitude (mission.h), > 0 (default 400) */
     double tof_factor;        /**< [-] coast time = tof_factor sqrt(2 D / g), > 0.5 (default 1.4) */
     double cone_rad;          /**< [rad] launch direction within this of the local normal, in (0, pi/2) (default 0.7) */
     double max_hop_m;         /**< [m] longer legs are split into hops, > 0 (default 80) */

@@ -38,7 +38,7 @@ amigo_scenario_params amigo_scenario_params_default(void)
     p.gravity_refresh_m = 0.25;
     p.t_max_s = 43200.0;
     p.dwell_s = 600.0;
-    p.liftoff_s = 60.0;
+    p.popup_apex_s = 400.0;
     p.tof_factor = 1.4;
     p.cone_rad = 0.7;
     p.max_hop_m = 80.0;
@@ -78,7 +78,7 @@ static const key_def PARAM_KEYS[] = {
     PD(thrust_n), PD(isp_s), PD(propellant_kg),
     { "gains_file", K_PATH, offsetof(amigo_scenario_params, gains_file) },
     PD(dt_s), PD(h_flight_s), PD(h_contact_s), PD(gravity_refresh_m), PD(t_max_s),
-    PD(dwell_s), PD(liftoff_s), PD(tof_factor), PD(cone_rad), PD(max_hop_m), PD(escape_fraction),
+    PD(dwell_s), PD(popup_apex_s), PD(tof_factor), PD(cone_rad), PD(max_hop_m), PD(escape_fraction),
     PD(site_tolerance_m),
     { "max_correction_hops", K_INT, offsetof(amigo_scenario_params, max_correction_hops) },
     PD(site_surface_tol_m), PD(upright_tilt_rad), PD(csv_every_s),
@@ -103,7 +103,7 @@ amigo_status amigo_scenario_validate(const amigo_scenario *sc, amigo_errbuf *e)
     const amigo_scenario_params *p = &sc->params;
     const double *vals[] = { &p->K_cube_npm, &p->C_cube_nspm, &p->K_sphere_npm, &p->C_sphere_nspm, &p->mu,
                              &p->thrust_n, &p->isp_s, &p->propellant_kg, &p->dt_s, &p->h_flight_s,
-                             &p->h_contact_s, &p->gravity_refresh_m, &p->t_max_s, &p->dwell_s, &p->liftoff_s,
+                             &p->h_contact_s, &p->gravity_refresh_m, &p->t_max_s, &p->dwell_s, &p->popup_apex_s,
                              &p->tof_factor, &p->cone_rad, &p->max_hop_m, &p->escape_fraction,
                              &p->site_tolerance_m, &p->site_surface_tol_m, &p->upright_tilt_rad, &p->csv_every_s };
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; ++i)
@@ -123,7 +123,7 @@ amigo_status amigo_scenario_validate(const amigo_scenario *sc, amigo_errbuf *e)
     if (!(p->gravity_refresh_m >= 0)) return bad(e, "params", "gravity_refresh_m", "must be >= 0");
     if (!(p->t_max_s > 0)) return bad(e, "params", "t_max_s", "must be > 0");
     if (!(p->dwell_s >= 0)) return bad(e, "params", "dwell_s", "must be >= 0");
-    if (!(p->liftoff_s > 0)) return bad(e, "params", "liftoff_s", "must be > 0");
+    if (!(p->popup_apex_s > 0)) return bad(e, "params", "popup_apex_s", "must be > 0");
     if (!(p->tof_factor > 0.5)) return bad(e, "params", "tof_factor", "must be > 0.5");
     if (!(p->cone_rad > 0 && p->cone_rad < 0.5 * AMIGO_PI)) return bad(e, "params", "cone_rad", "must be in (0, pi/2)");
     if (!(p->max_hop_m > 0)) return bad(e, "params", "max_hop_m", "must be > 0");

@@ -1,0 +1,201 @@
+/**
+ * @file mission.h
+ * @brief The batch mission runner's core: a scenario (scenario.h) flown through the C cores in one
+ *        process, all robots stepped together at a fixed outer step (lockstep), deterministic (same
+ *        scenario and seed -> the same numbers, bit for bit).
+ *
+ * Per robot, the hop sequence is the sequencer's state machine (amigo_gnc/sequencer.h):
+ * idle -> plan -> orient -> burn -> coast (ASMC, asmc.h, through the actuator bridge, actuators.h)
+ * -> touchdown and bounces -> settle on the regolith contact -> upright if tipped -> science dwell
+ * -> next site. The plant is amigo_dynamics/robot.h (translation in the rotating frame, gyrostat
+ * attitude with the wheel, 8 nozzles, gravity-gradient torque, penalty contact with stick friction
+ * on the mesh through the BVH), integrated by integrator.h RK4 over each outer step with the
+ * actuator commands held (zero-order hold, the valve period = the outer step): a coarse step
+ * (h_flight_s) when no part of the robot can reach the terrain within the step, a fine one
+ * (h_contact_s) otherwise; the integrator is reset at every outer step (every command change is a
+ * discontinuity).
+ *
+ * Choices where the cores leave a gap (documented, parameters):
+ * - Launch attitude. The burn fires all 8 nozzles along body +z, so the robot must point +z along the
+ *   burn direction first, but a robot resting on its cube cannot turn: the chip's largest torque
+ *   (1.5e-6 N m) is below the gravity moment about a cube edge (m g 5 cm ~ 4e-6 N m). The runner
+ *   therefore opens ORIENT with a lift-off burn: all nozzles for liftoff_s along the resting body +z
+ *   (~ the normal), a pop-up of ~1-2 m and several hundred seconds of free flight in which the ASMC
+ *   turns the robot to the launch attitude; should it come down first it lifts off again.
+ * - Burn re-targeting. The launch burn therefore starts from a moving state above the surface, not
+ *   from rest on it. At the start of BURN the runner solves for the burn vector (direction and
+ *   duration at full thrust, flown as a finite burn at constant direction in asteroid_fixed) from the
+ *   ACTUAL state by Newton shooting on the 6x6 state transition matrix of orbit.h
+ *   (amigo_mission_plan_burn()); the burn is then flown along the robot's actual body +z.
+ * - Gravity. Polyhedral gravity (polygrav.h) of the scenario's gravity mesh, linearised with its exact
+ *   gradient H about the last evaluation point and re-evaluated whenever the robot moved more than
+ *   gravity_refresh_m from it (0 = exact at every right-hand side).
+ * - Sleeping (Box2D style): a robot at rest in SCIENCE or DONE is not integrated (its state is an
+ *   equilibrium in asteroid_fixed); it wakes when a burn is commanded.
+ *
+ * Randomness (Monte Carlo dispersions) comes from the swarm rng (swarm_rng.h) seeded per run.
+ * Allocation only in the _create functions.
+ */
+#ifndef AMIGO_SWARM_MISSION_H
+#define AMIGO_SWARM_MISSION_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "amigo_dynamics/bvh.h"
+#include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/status.h"
+#include "amigo_swarm/scenario.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Most hops (including correction and intermediate hops) a robot records. */
+#define AMIGO_MISSION_MAX_HOPS 64
+
+/** The asteroid shared by the runs of a campaign (meshes, BVH, gravity; read-only while running). */
+typedef struct amigo_mission_world amigo_mission_world;
+
+/**
+ * Load the meshes, build the BVH of the surface mesh and the polyhedral gravity of the gravity mesh
+ * (density fitted to the body's GM), and check every start point and site against the surface:
+ * a point deeper than site_surface_tol_m is "inside the body", higher is "above the surface"; a leg
+ * whose hops (legs split at max_hop_m) would need a launch speed above escape_fraction times the
+ * local escape speed sqrt(2 U) (flat-ground ballistic estimate at the tof the runner uses) is
+ * "unreachable". Messages name the scenario file, the line and the key.
+ * @param sc  loaded scenario (amigo_scenario_load)
+ * @param out new world (written only on success)
+ * @param err optional message
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_IO, AMIGO_ERR_PARSE, AMIGO_ERR_MESH (mesh files),
+ *         AMIGO_ERR_RANGE (a site inside the body / above the surface), AMIGO_ERR_UNREACHABLE, AMIGO_ERR_NOMEM
+ */
+amigo_status amigo_mission_world_create(const amigo_scenario *sc, amigo_mission_world **out, amigo_errbuf *err);
+/** Release (NULL-safe). */
+void amigo_mission_world_destroy(amigo_mission_world *w);
+/** @return the surface tree (NULL for NULL). */
+const amigo_bvh *amigo_mission_world_bvh(const amigo_mission_world *w);
+
+/** One run of the scenario. */
+typedef struct amigo_mission amigo_mission;
+
+/** Sequencer-level mode of a robot (values of amigo_seq_state_id, sequencer.h). */
+typedef int amigo_mission_mode;
+
+/** A time-history sample of one robot. */
+typedef struct amigo_mission_sample {
+    double t_s;                 /**< [s] sim time */
+    double r_BO_A_m[3];         /**< [m] CoM, asteroid_fixed */
+    double v_BO_A_mps[3];       /**< [m/s] velocity relative to A */
+    double q_AB[4];             /**< [-] attitude B -> A, scalar last */
+    double omega_BA_B_radps[3]; /**< [rad/s] body rate relative to asteroid_fixed, body axes */
+    double u_B_nm[3];           /**< [N m] torque commanded to the actuators (x, y chip, z wheel) */
+    double wheel_speed_radps;   /**< [rad/s] wheel speed relative to the body */
+    double propellant_used_kg;  /**< [kg] cumulative */
+    double att_error_rad;       /**< [rad] attitude error to the current target (0 when none) */
+    double altitude_m;          /**< [m] signed distance of the CoM to the surface */
+    int mode;                   /**< [-] sequencer state (amigo_seq_state_id) */
+    int hop;                    /**< [-] hops launched so far */
+    int in_contact;             /**< [-] 1 when any contact point is active */
+} amigo_mission_sample;
+
+/** Per-robot results. */
+typedef struct amigo_mission_robot_stats {
+    char name[AMIGO_SCENARIO_NAME_LEN];          /**< robot name */
+    size_t sites_planned;                         /**< [-] sites in its route */
+    size_t sites_reached;                         /**< [-] sites where it came to rest within site_tolerance_m */
+    size_t hops;                                  /**< [-] hops launched (incl. corrections) */
+    size_t n_landing;                             /**< [-] entries in landing_errors_m */
+    double landing_errors_m[AMIGO_MISSION_MAX_HOPS]; /**< [m] rest point to aim point, per hop */
+    double propellant_kg;                         /**< [kg] propellant used */
+    size_t uprighting_events;                     /**< [-] up-righting manoeuvres started */
+    size_t bounces;                               /**< [-] bounces over all landings */
+    int failed;                                   /**< [-] 1 when the sequencer faulted or a plan failed for good */
+    int done;                                     /**< [-] 1 when its route is finished */
+} amigo_mission_robot_stats;
+
+/** Event callback: @p robot index, @p text a one-line description. */
+typedef void (*amigo_mission_event_fn)(void *user, double t_s, size_t robot, const char *text);
+/** Sample callback: called every csv_every_s per awake robot and at every mode change. */
+typedef void (*amigo_mission_sample_fn)(void *user, size_t robot, const amigo_mission_sample *s);
+
+/**
+ * Create a run.
+ * @param w         world (must outlive the run)
+ * @param sc        scenario (copied)
+ * @param run_index [-] Monte Carlo run: the rng seed is sc->seed + run_index
+ * @param disperse  1: draw the scenario's dispersions; 0: nominal
+ * @param out       new run
+ * @param err       optional message
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM, AMIGO_ERR_NOMEM, AMIGO_ERR_INTEGRATOR, a planner-glue failure
+ */
+amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scenario *sc, uint64_t run_index,
+                                  int disperse, amigo_mission **out, amigo_errbuf *err);
+/** Release (NULL-safe). */
+void amigo_mission_destroy(amigo_mission *m);
+/** Set the callbacks (either may be NULL). @return AMIGO_OK, AMIGO_ERR_NULL */
+amigo_status amigo_mission_set_callbacks(amigo_mission *m, amigo_mission_event_fn ev, amigo_mission_sample_fn smp,
+                                         void *user);
+/**
+ * Advance every robot by one outer step dt_s (lockstep).
+ * @return AMIGO_OK (running), AMIGO_INFO_EVENT (finished: every robot done or failed, or t_max_s
+ *         reached), AMIGO_ERR_NULL, AMIGO_ERR_INTEGRATOR (a robot's dynamics failed; it is marked failed
+ *         and the run continues with the others: then AMIGO_OK is returned, the failure is an event)
+ */
+amigo_status amigo_mission_step(amigo_mission *m);
+/** Run to the end (amigo_mission_step until finished). @return as amigo_mission_step (AMIGO_INFO_EVENT at the end) */
+amigo_status amigo_mission_run(amigo_mission *m);
+/** @return [s] current sim time (NAN for NULL). */
+double amigo_mission_time(const amigo_mission *m);
+/** @return number of robots (0 for NULL). */
+size_t amigo_mission_n_robots(const amigo_mission *m);
+/** @return number of robots still active (neither done nor failed). */
+size_t amigo_mission_n_active(const amigo_mission *m);
+/** @return total hops launched so far over all robots. */
+size_t amigo_mission_hops_done(const amigo_mission *m);
+/** @return 1 when the run is finished. */
+int amigo_mission_finished(const amigo_mission *m);
+/** Statistics of robot @p i. @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE */
+amigo_status amigo_mission_robot_stats_get(const amigo_mission *m, size_t i, amigo_mission_robot_stats *out);
+/** Current sample of robot @p i. @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE */
+amigo_status amigo_mission_robot_sample_get(const amigo_mission *m, size_t i, amigo_mission_sample *out);
+/** The site route of robot @p i (projected surface points). @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE */
+amigo_status amigo_mission_robot_route(const amigo_mission *m, size_t i, size_t *n_sites, double sites_A_m[][3]);
+
+/** Result of the burn re-targeting. */
+typedef struct amigo_mission_burn_plan {
+    double burn_dir_A[3];   /**< [-] unit thrust direction, asteroid_fixed */
+    double burn_s;          /**< [s] burn duration at full thrust */
+    double dv_A_mps[3];     /**< [m/s] burn vector a_T burn_s burn_dir */
+    double tof_s;           /**< [s] coast time after the burn */
+    double landing_A_m[3];  /**< [m] predicted CoM position at burn_s + tof_s */
+    double miss_m;          /**< [m] |landing - aim| of the last propagation */
+    double speed_ratio;     /**< [-] burn-end speed / sqrt(2 U) at the start */
+    int iterations;         /**< [-] Newton iterations */
+} amigo_mission_burn_plan;
+
+/**
+ * Burn re-targeting (see the file comment): from the state (r0, v0) find the burn vector w (constant
+ * thrust acceleration a_T along w/|w| for |w|/a_T seconds) so that the CoM reaches @p aim_A_m a coast
+ * time tof_s after the burn. Newton on r_f(w) - aim with the Jacobian Phi_rr(c) burn_s/2 + Phi_rv(c)
+ * of the coast STM (orbit.h amigo_orbit_rhs_stm, the field linearised as in the file comment, RK4
+ * through integrator.h), initial guess the constant-gravity ballistic arc.
+ * @param w        world (gravity, spin)
+ * @param r0_A_m   [m] start position, A; @param v0_A_mps [m/s] start velocity relative to A
+ * @param aim_A_m  [m] target CoM position, A
+ * @param a_T_mps2 [m/s^2] thrust acceleration, > 0
+ * @param tof_s    [s] coast time, > 0
+ * @param h_s      [s] RK4 step, > 0
+ * @param refresh_m [m] gravity re-evaluation distance, >= 0
+ * @param out      the plan (untouched on failure)
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_RANGE, AMIGO_ERR_CONVERGENCE (miss > 0.05 m
+ *         after 12 iterations), AMIGO_ERR_INTEGRATOR
+ */
+amigo_status amigo_mission_plan_burn(const amigo_mission_world *w, const double r0_A_m[3], const double v0_A_mps[3],
+                                     const double aim_A_m[3], double a_T_mps2, double tof_s, double h_s,
+                                     double refresh_m, amigo_mission_burn_plan *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* AMIGO_SWARM_MISSION_H */
