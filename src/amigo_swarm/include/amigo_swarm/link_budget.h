@@ -69,6 +69,23 @@ amigo_status amigo_link_budget_request(const amigo_link_budget_params *p, amigo_
 /** @return [byte/s] the largest bytes admitted in any window, divided by window_s (summary.json "link.max_bytes_per_s_per_robot"). */
 double amigo_link_budget_max_bytes_per_s(const amigo_link_budget_params *p, const amigo_link_budget *s);
 
+/** The link figures of a run (issue 8 item 6, summary.json "link"). */
+typedef struct amigo_link_figures {
+    double max_bytes_per_s_per_robot; /**< [byte/s] largest window total of any robot's link, either direction */
+    unsigned long lost_commands;      /**< [-] commands sent and never received (sum over robots) */
+} amigo_link_figures;
+
+/**
+ * Compute the link figures from the budgets of every metered link direction and per-robot command counts.
+ * @param b                 n_budgets meters (mothership->robot and robot->mothership, any order)
+ * @param commands_sent     n_robots distinct commands sent to each robot
+ * @param commands_received n_robots distinct commands each robot received (received > sent is an error)
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM, AMIGO_ERR_RANGE (received > sent).
+ */
+amigo_status amigo_link_figures_compute(const amigo_link_budget_params *p, const amigo_link_budget *b, size_t n_budgets,
+                                        const unsigned long *commands_sent, const unsigned long *commands_received,
+                                        size_t n_robots, amigo_link_figures *out);
+
 #ifdef __cplusplus
 }
 #endif

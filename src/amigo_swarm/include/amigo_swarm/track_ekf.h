@@ -33,6 +33,9 @@ typedef struct amigo_track_ekf_params {
     double q_accel_m2s3;  /**< [m^2/s^3] white-acceleration PSD per axis, >= 0 */
     double gate_nis;      /**< [-] reject a measurement whose NIS exceeds this (chi-square 3 dof); 0 = no gate */
     double sigma_v0_mps;  /**< [m/s] initial velocity 1-sigma per axis when a track starts from a measurement, > 0 */
+    double reacquire_gap_s; /**< [s] amigo_track_ekf_step() restarts the track from the measurement when the
+                                 robot reappears after a gap longer than this (a robot may hop unseen while
+                                 occulted: one EKF update linearised hundreds of metres off is poor); 0 = never, >= 0 */
 } amigo_track_ekf_params;
 
 /** Filter state of one robot's track. */
@@ -47,7 +50,7 @@ typedef struct amigo_track_ekf_state {
     unsigned long n_rejected;   /**< [-] measurements rejected by the NIS gate */
 } amigo_track_ekf_state;
 
-/** @return defaults: q = 1e-8 m^2/s^3, no gate, sigma_v0 = 0.1 m/s. */
+/** @return defaults: q = 1e-8 m^2/s^3, no gate, sigma_v0 = 0.1 m/s, re-acquire after 600 s unseen. */
 amigo_track_ekf_params amigo_track_ekf_params_default(void);
 /** @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM. */
 amigo_status amigo_track_ekf_params_validate(const amigo_track_ekf_params *p);
@@ -97,7 +100,8 @@ amigo_status amigo_track_ekf_update(const amigo_track_ekf_params *p, const amigo
                                     double *nis, int *accepted);
 
 /**
- * One epoch: start the track at the first visible measurement, otherwise predict + update.
+ * One epoch: start the track at the first visible measurement (and restart it when the robot
+ * reappears after more than reacquire_gap_s unseen), otherwise predict + update.
  * @return as amigo_track_ekf_update(); AMIGO_OK (nothing done) while no track and not visible.
  */
 amigo_status amigo_track_ekf_step(const amigo_track_ekf_params *p, const amigo_tracking_sensor_params *sp,

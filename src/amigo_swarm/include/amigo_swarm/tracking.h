@@ -186,6 +186,8 @@ typedef struct amigo_tracking_stats {
     unsigned long n_estimates; /**< [-] estimates added */
     unsigned long n_epochs;    /**< [-] measurement epochs added */
     unsigned long n_visible;   /**< [-] epochs at which the robot was visible */
+    double sum_sq_vis_err_m2;  /**< [m^2] sum of squared position errors at visible epochs with an estimate */
+    unsigned long n_vis_estimates; /**< [-] visible epochs with an estimate */
 } amigo_tracking_stats;
 
 /** Zero the accumulators. @return AMIGO_OK, AMIGO_ERR_NULL. */
@@ -198,8 +200,11 @@ amigo_status amigo_tracking_stats_reset(amigo_tracking_stats *s);
  */
 amigo_status amigo_tracking_stats_add(amigo_tracking_stats *s, int visible, int have_estimate,
                                       const double r_est_A_m[3], const double r_true_A_m[3]);
-/** @return [m] RMS position error over the estimates added (NaN when none): summary.json "tracking.rms_position_error_m". */
+/** @return [m] RMS position error over every epoch with an estimate, coasting through occultations
+ *  included (NaN when none): summary.json "tracking.rms_position_error_m". */
 double amigo_tracking_stats_rms_position_error_m(const amigo_tracking_stats *s);
+/** @return [m] RMS position error over the visible epochs only (the sensor-limited accuracy; NaN when none). */
+double amigo_tracking_stats_rms_visible_error_m(const amigo_tracking_stats *s);
 /** @return [-] visible epochs / epochs (NaN when none): summary.json "tracking.visible_fraction". */
 double amigo_tracking_stats_visible_fraction(const amigo_tracking_stats *s);
 

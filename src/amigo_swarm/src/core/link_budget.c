@@ -89,3 +89,27 @@ double amigo_link_budget_max_bytes_per_s(const amigo_link_budget_params *p, cons
     if (p == NULL || s == NULL || !(p->window_s > 0.0)) return NAN;
     return s->max_window_bytes / p->window_s;
 }
+
+amigo_status amigo_link_figures_compute(const amigo_link_budget_params *p, const amigo_link_budget *b, size_t n_budgets,
+                                        const unsigned long *commands_sent, const unsigned long *commands_received,
+                                        size_t n_robots, amigo_link_figures *out)
+{
+    if (p == NULL || out == NULL || (n_budgets > 0 && b == NULL) ||
+        (n_robots > 0 && (commands_sent == NULL || commands_received == NULL)))
+        return AMIGO_ERR_NULL;
+    amigo_status st = amigo_link_budget_params_validate(p);
+    if (st != AMIGO_OK) return st;
+    double mx = 0.0;
+    for (size_t i = 0; i < n_budgets; ++i) {
+        double v = amigo_link_budget_max_bytes_per_s(p, &b[i]);
+        if (v > mx) mx = v;
+    }
+    unsigned long lost = 0;
+    for (size_t i = 0; i < n_robots; ++i) {
+        if (commands_received[i] > commands_sent[i]) return AMIGO_ERR_RANGE;
+        lost += commands_sent[i] - commands_received[i];
+    }
+    out->max_bytes_per_s_per_robot = mx;
+    out->lost_commands = lost;
+    return AMIGO_OK;
+}

@@ -13,6 +13,7 @@ amigo_track_ekf_params amigo_track_ekf_params_default(void)
     p.q_accel_m2s3 = 1e-8;
     p.gate_nis = 0.0;
     p.sigma_v0_mps = 0.1;
+    p.reacquire_gap_s = 600.0;
     return p;
 }
 
@@ -22,6 +23,7 @@ amigo_status amigo_track_ekf_params_validate(const amigo_track_ekf_params *p)
     if (!(p->q_accel_m2s3 >= 0.0 && isfinite(p->q_accel_m2s3))) return AMIGO_ERR_PARAM;
     if (!(p->gate_nis >= 0.0 && isfinite(p->gate_nis))) return AMIGO_ERR_PARAM;
     if (!(p->sigma_v0_mps > 0.0 && isfinite(p->sigma_v0_mps))) return AMIGO_ERR_PARAM;
+    if (!(p->reacquire_gap_s >= 0.0 && isfinite(p->reacquire_gap_s))) return AMIGO_ERR_PARAM;
     return AMIGO_OK;
 }
 
@@ -288,7 +290,9 @@ amigo_status amigo_track_ekf_step(const amigo_track_ekf_params *p, const amigo_t
                                   amigo_track_ekf_state *s, const amigo_tracking_measurement *m, int *accepted)
 {
     if (p == NULL || sp == NULL || s == NULL || m == NULL) return AMIGO_ERR_NULL;
-    if (!s->initialised) {
+    int reacquire = s->initialised && m->visible && p->reacquire_gap_s > 0.0 && isfinite(m->t_s) &&
+                    m->t_s >= s->t_s && m->t_s - s->last_measurement_s > p->reacquire_gap_s;
+    if (!s->initialised || reacquire) {
         if (accepted) *accepted = 0;
         if (!m->visible) return amigo_track_ekf_params_validate(p);
         amigo_status st = amigo_track_ekf_init_from_measurement(p, sp, s, m);

@@ -297,6 +297,10 @@ amigo_status amigo_tracking_stats_add(amigo_tracking_stats *s, int visible, int 
     if (have_estimate) {
         s->n_estimates++;
         s->sum_sq_pos_err_m2 += e2;
+        if (visible) {
+            s->n_vis_estimates++;
+            s->sum_sq_vis_err_m2 += e2;
+        }
     }
     return AMIGO_OK;
 }
@@ -305,6 +309,12 @@ double amigo_tracking_stats_rms_position_error_m(const amigo_tracking_stats *s)
 {
     if (s == NULL || s->n_estimates == 0) return NAN;
     return sqrt(s->sum_sq_pos_err_m2 / (double)s->n_estimates);
+}
+
+double amigo_tracking_stats_rms_visible_error_m(const amigo_tracking_stats *s)
+{
+    if (s == NULL || s->n_vis_estimates == 0) return NAN;
+    return sqrt(s->sum_sq_vis_err_m2 / (double)s->n_vis_estimates);
 }
 
 double amigo_tracking_stats_visible_fraction(const amigo_tracking_stats *s)

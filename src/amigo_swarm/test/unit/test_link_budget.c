@@ -91,6 +91,31 @@ START_TEST(errors)
 }
 END_TEST
 
+START_TEST(figures)
+{
+    amigo_link_budget_params p = amigo_link_budget_params_default();
+    static amigo_link_budget b[2];
+    amigo_link_budget_init(&p, &b[0]);
+    amigo_link_budget_init(&p, &b[1]);
+    int adm;
+    /* 3 samples of 500 B in 0.5 s on link 0, 1 of 100 B on link 1: max window 1500 B/s */
+    for (int k = 0; k < 3; ++k) amigo_link_budget_request(&p, &b[0], 0.25 * k, 500.0, &adm);
+    amigo_link_budget_request(&p, &b[1], 0.0, 100.0, &adm);
+    unsigned long sent[2] = {10, 7}, rx[2] = {10, 5};
+    amigo_link_figures f;
+    ck_assert_int_eq(amigo_link_figures_compute(&p, b, 2, sent, rx, 2, &f), AMIGO_OK);
+    ck_assert_double_eq(f.max_bytes_per_s_per_robot, 1500.0);
+    ck_assert_uint_eq(f.lost_commands, 2);
+    rx[0] = 11;
+    ck_assert_int_eq(amigo_link_figures_compute(&p, b, 2, sent, rx, 2, &f), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_link_figures_compute(&p, NULL, 2, sent, rx, 2, &f), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_link_figures_compute(&p, b, 2, NULL, rx, 2, &f), AMIGO_ERR_NULL);
+    amigo_link_budget_params bp = p;
+    bp.window_s = 0;
+    ck_assert_int_eq(amigo_link_figures_compute(&bp, b, 2, sent, rx, 0, &f), AMIGO_ERR_PARAM);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("link_budget");
@@ -99,6 +124,7 @@ int main(void)
     tcase_add_test(tc, saturating_sender_gets_the_budget);
     tcase_add_test(tc, meter_matches_brute_force_windows);
     tcase_add_test(tc, errors);
+    tcase_add_test(tc, figures);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

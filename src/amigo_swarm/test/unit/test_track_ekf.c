@@ -205,6 +205,32 @@ START_TEST(gate_wrap_and_invisible)
     ck_assert_int_eq(amigo_track_ekf_update(&p2, &sp, &s, &m, &nis, &acc), AMIGO_OK);
     ck_assert_int_eq(acc, 1);
     ck_assert(nis < 1e-2); /* (1e-6 / 1e-4)^2 = 1e-4 scale; unwrapped it would be ~ 4e9 */
+
+    /* re-acquisition: the robot moved 300 m while unseen for 1000 s > 600 s: the step restarts the
+     * track at the measured position (exactly, noise-free here) instead of a poorly linearised update */
+    amigo_track_ekf_params p3 = amigo_track_ekf_params_default();
+    amigo_track_ekf_reset(&s);
+    amigo_tracking_measurement m3 = m;
+    m3.t_s = 0.0;
+    amigo_tracking_h(m3.r_MA_A_m, m3.dcm_SA, r, m3.z, NULL);
+    ck_assert_int_eq(amigo_track_ekf_step(&p3, &sp, &s, &m3, NULL), AMIGO_OK);
+    const double moved[3] = {450, 330, 20};
+    m3.t_s = 1000.0;
+    amigo_tracking_h(m3.r_MA_A_m, m3.dcm_SA, moved, m3.z, NULL);
+    ck_assert_int_eq(amigo_track_ekf_step(&p3, &sp, &s, &m3, &acc), AMIGO_OK);
+    ck_assert_int_eq(acc, 1);
+    for (int i = 0; i < 3; ++i) ck_close(s.x[i], moved[i], 1e-12, 1e-9);
+    ck_close(s.P[28], p3.sigma_v0_mps * p3.sigma_v0_mps, 1e-15, 0); /* velocity reset */
+    /* with re-acquisition off it is an ordinary update: not at the measured position */
+    p3.reacquire_gap_s = 0.0;
+    amigo_track_ekf_reset(&s);
+    m3.t_s = 0.0;
+    amigo_tracking_h(m3.r_MA_A_m, m3.dcm_SA, r, m3.z, NULL);
+    amigo_track_ekf_step(&p3, &sp, &s, &m3, NULL);
+    m3.t_s = 1000.0;
+    amigo_tracking_h(m3.r_MA_A_m, m3.dcm_SA, moved, m3.z, NULL);
+    ck_assert_int_eq(amigo_track_ekf_step(&p3, &sp, &s, &m3, &acc), AMIGO_OK);
+    ck_assert(!(s.P[28] == 0.01));
 }
 END_TEST
 
@@ -222,6 +248,7 @@ START_TEST(errors)
     b = p; b.q_accel_m2s3 = -1; ck_assert_int_eq(amigo_track_ekf_params_validate(&b), AMIGO_ERR_PARAM);
     b = p; b.gate_nis = NAN; ck_assert_int_eq(amigo_track_ekf_params_validate(&b), AMIGO_ERR_PARAM);
     b = p; b.sigma_v0_mps = 0; ck_assert_int_eq(amigo_track_ekf_params_validate(&b), AMIGO_ERR_PARAM);
+    b = p; b.reacquire_gap_s = -1; ck_assert_int_eq(amigo_track_ekf_params_validate(&b), AMIGO_ERR_PARAM);
     ck_assert_int_eq(amigo_track_ekf_reset(NULL), AMIGO_ERR_NULL);
     amigo_track_ekf_reset(&s);
     ck_assert_int_eq(amigo_track_ekf_predict(&p, &s, 1.0), AMIGO_ERR_STATE);

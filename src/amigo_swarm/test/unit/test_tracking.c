@@ -348,6 +348,8 @@ START_TEST(figures_of_merit)
     /* rms of {5, 0} = sqrt(12.5); visible 2 of 4 */
     ck_close(amigo_tracking_stats_rms_position_error_m(&s), sqrt(12.5), 1e-15, 0);
     ck_close(amigo_tracking_stats_visible_fraction(&s), 0.5, 0, 0);
+    ck_close(amigo_tracking_stats_rms_visible_error_m(&s), 5.0, 1e-15, 0); /* only the visible one: 5 */
+    ck_assert(isnan(amigo_tracking_stats_rms_visible_error_m(NULL)));
     ck_assert_int_eq(amigo_tracking_stats_add(NULL, 1, 0, NULL, NULL), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_tracking_stats_add(&s, 1, 1, NULL, t), AMIGO_ERR_NULL);
     const double nanv[3] = {NAN, 0, 0};
