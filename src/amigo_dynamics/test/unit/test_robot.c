@@ -23,6 +23,8 @@
  *   (gravity + centrifugal) is 10-25 deg (the largest such face; friction angle 31 deg) stays there for 100 s: CoM displacement relative to A
  *   < 1 mm, attitude relative to the surface frame < 0.01 deg, speed < 1e-6 m/s. Exercises eq 1's
  *   rotating frame with the inertial body rates (a robot at rest in A spins at omega_AN in N).
+ * - the cube landing integrated by CVODE BDF and Adams (rtol 1e-10, max step 1 ms) gives the same
+ *   restitution (2e-3, the exit sampled every 0.1 ms); the RK4 tip-over run twice is bit-identical.
  * Every negative status of every public function is exercised. */
 #include <check.h>
 #include <math.h>
@@ -338,6 +340,67 @@ static void slope_run(double slope_deg, double mu, double g0, double t_mid, doub
     amigo_bvh_destroy((amigo_bvh *)s.w.terrain);
     body_mesh_free(&sh);
 }
+
+static void landing(double tilt0_deg, double t_end, double *y_end, amigo_robot_output *d_end);
+
+/* the same landing integrated by CVODE (BDF, stiff contact; Adams) instead of RK4: same restitution */
+START_TEST(cube_landing_with_cvode)
+{
+    amigo_shape sh;
+    sim s;
+    s.p = amigo_robot_params_default();
+    memset(&s.w, 0, sizeof s.w);
+    s.w.terrain = flat_patch(&sh);
+    s.u = amigo_robot_input_zero();
+    const double zb = 0.0376290517099 + 0.05;
+    double e_ref;
+    ck_assert_int_eq(amigo_contact_restitution(s.p.contact.K_cube_npm, s.p.contact.C_cube_nspm, s.p.mass_kg / 4.0, &e_ref),
+                     AMIGO_OK);
+    const amigo_ode_method methods[2] = {AMIGO_ODE_CVODE_BDF, AMIGO_ODE_CVODE_ADAMS};
+    for (int m = 0; m < 2; ++m) {
+        double y[AMIGO_ROBOT_NY];
+        double q0[4] = {0, 0, 0, 1};
+        const double r0[3] = {1.0, 2.0, zb + 1e-4};
+        init_state(y, r0, q0);
+        const double v0 = 0.05;
+        y[AMIGO_ROBOT_Y_V + 2] = -v0;
+        amigo_ode_params op = amigo_ode_params_default();
+        op.method = methods[m];
+        op.n = AMIGO_ROBOT_NY;
+        op.rtol = 1e-10;
+        op.atol = 1e-12;
+        op.h_s = 1e-3; /* max step: do not step over the contact */
+        op.max_steps = 10000000;
+        amigo_ode *o = NULL;
+        ck_assert_int_eq(amigo_ode_create(&op, rhs, NULL, proj, &s, &o), AMIGO_OK);
+        ck_assert_int_eq(amigo_ode_reset(o, 0.0, y), AMIGO_OK);
+        /* sample finely and take the speed at the first exit (z back above zb) */
+        int touched = 0;
+        double e = -1.0;
+        for (int i = 1; i <= 20000 && e < 0.0; ++i) {
+            double tr;
+            ck_assert_int_eq(amigo_ode_advance(o, 1e-4 * i, &tr, y, NULL), AMIGO_OK);
+            if (y[AMIGO_ROBOT_Y_R + 2] < zb) touched = 1;
+            if (touched && y[AMIGO_ROBOT_Y_R + 2] >= zb) e = y[AMIGO_ROBOT_Y_V + 2] / v0;
+        }
+        ck_assert_msg(fabs(e - e_ref) <= 2e-3 * e_ref, "method %d: e %.6f ref %.6f", (int)methods[m], e, e_ref);
+        amigo_ode_destroy(o);
+    }
+    amigo_bvh_destroy((amigo_bvh *)s.w.terrain);
+    body_mesh_free(&sh);
+}
+END_TEST
+
+/* determinism: the same tip-over twice gives the same bytes */
+START_TEST(deterministic)
+{
+    double y1[AMIGO_ROBOT_NY], y2[AMIGO_ROBOT_NY];
+    amigo_robot_output d;
+    landing(35.0, 60.0, y1, &d);
+    landing(35.0, 60.0, y2, &d);
+    ck_assert(memcmp(y1, y2, sizeof y1) == 0);
+}
+END_TEST
 
 START_TEST(rest_below_friction_angle)
 {
@@ -674,6 +737,8 @@ int main(void)
     tcase_add_test(tc, jacobi_and_gravity_gradient);
     tcase_add_test(tc, thrust_force_torque_and_propellant);
     tcase_add_test(tc, cube_landing_restitution);
+    tcase_add_test(tc, cube_landing_with_cvode);
+    tcase_add_test(tc, deterministic);
     tcase_add_test(tc, rest_below_friction_angle);
     tcase_add_test(tc, slide_above_friction_angle);
     tcase_add_test(tc, tip_over_with_large_tilt);
