@@ -93,6 +93,8 @@ typedef struct amigo_mission_sample {
     double wheel_speed_radps;   /**< [rad/s] wheel speed relative to the body */
     double propellant_used_kg;  /**< [kg] cumulative */
     double att_error_rad;       /**< [rad] attitude error to the current target (0 when none) */
+    double q_TB[4];             /**< [-] attitude relative to the current target frame T (launch attitude in
+                                     orient, landing-site frame in coast; identity when none), shortest path */
     double altitude_m;          /**< [m] signed distance of the CoM to the surface */
     int mode;                   /**< [-] sequencer state (amigo_seq_state_id) */
     int hop;                    /**< [-] hops launched so far */

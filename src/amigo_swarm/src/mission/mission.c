@@ -567,6 +567,16 @@ static void sample_of(const mrobot *r, double t, amigo_mission_sample *s)
     s->wheel_speed_radps = r->y[AMIGO_ROBOT_Y_WHEEL];
     s->propellant_used_kg = r->as.propellant_used_kg;
     s->att_error_rad = r->att_err;
+    amigo_q_identity(s->q_TB);
+    const double *qt = NULL;
+    if (r->leg_valid && r->so.target == AMIGO_SEQ_TGT_LAUNCH) qt = r->q_launch;
+    else if (r->leg_valid && r->so.target == AMIGO_SEQ_TGT_SITE) qt = r->q_site;
+    if (qt) {
+        double qc[4];
+        amigo_q_conj(qc, qt);
+        amigo_q_mul(s->q_TB, qc, r->y + AMIGO_ROBOT_Y_Q);
+        if (s->q_TB[3] < 0) for (int k = 0; k < 4; ++k) s->q_TB[k] = -s->q_TB[k];
+    }
     s->altitude_m = r->altitude_m;
     s->mode = (int)r->sq.id;
     s->hop = (int)r->st.hops;

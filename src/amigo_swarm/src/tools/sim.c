@@ -71,11 +71,11 @@ static void on_sample(void *user, size_t robot, const amigo_mission_sample *s)
     io *o = (io *)user;
     FILE *f = o->csv[robot];
     if (!f) return;
-    fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%s,%d,%d\n",
+    fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%s,%d,%d\n",
             s->t_s, s->r_BO_A_m[0], s->r_BO_A_m[1], s->r_BO_A_m[2], s->v_BO_A_mps[0], s->v_BO_A_mps[1], s->v_BO_A_mps[2],
             s->q_AB[0], s->q_AB[1], s->q_AB[2], s->q_AB[3], s->omega_BA_B_radps[0], s->omega_BA_B_radps[1],
             s->omega_BA_B_radps[2], s->u_B_nm[0], s->u_B_nm[1], s->u_B_nm[2], s->wheel_speed_radps, s->propellant_used_kg,
-            s->att_error_rad, s->altitude_m, amigo_seq_state_name((amigo_seq_state_id)s->mode), s->hop, s->in_contact);
+            s->att_error_rad, s->q_TB[0], s->q_TB[1], s->q_TB[2], s->q_TB[3], s->altitude_m, amigo_seq_state_name((amigo_seq_state_id)s->mode), s->hop, s->in_contact);
 }
 
 static void json_str(FILE *f, const char *s)
@@ -254,7 +254,7 @@ int main(int argc, char **argv)
                 o.csv[i] = fopen(path, "w");
                 if (o.csv[i])
                     fprintf(o.csv[i], "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,qx,qy,qz,qw,wx_radps,wy_radps,wz_radps,ux_nm,uy_nm,uz_nm,"
-                                      "wheel_radps,propellant_kg,att_err_rad,altitude_m,mode,hop,contact\n");
+                                      "wheel_radps,propellant_kg,att_err_rad,qe_x,qe_y,qe_z,qe_w,altitude_m,mode,hop,contact\n");
             }
             snprintf(path, sizeof path, "%s/events.log", outdir);
             o.events = fopen(path, "w");
