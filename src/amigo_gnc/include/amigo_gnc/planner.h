@@ -42,7 +42,10 @@
  * exact evaluation (amigo_polygrav_eval_batch) at nodes along the reference path (Chebyshev-clustered
  * in time on the burn and on the coast), dg interpolated in time by cubic Hermite (derivative
  * dH v_ref), dH and r_ref piecewise (linear / cubic Hermite). After each Newton solve the nodes are
- * re-sampled on the new path and Newton is re-run, until the path moves less than tube_tol_m. At the
+ * re-sampled on the new path and Newton is re-run (within a trust region of 30 % of the unknowns per
+ * pass: the tube is accurate only near its path), until the landing on the re-sampled model moves
+ * less than tube_tol_m; if it does not settle in max_tube_iter passes, Newton runs on the exact field
+ * from the initial guess (slow, robust). The first pass runs on a static surrogate (below). At the
  * fixed point the model equals the exact field (and its exact gradient) along the flown path. The
  * plan is then CHECKED with the exact field (verify = 1): the burn arc and the coast arc are
  * re-propagated by amigo_orbit_propagate (the propagator `./amigo propagate --stop-on-impact` runs)
@@ -54,18 +57,23 @@
  * - Cone: the launch velocity (impulsive) / the burn direction (finite) within cone_half_angle_rad
  *   of the outward surface normal at r0; and the thrust must lift the robot off: a_T.n > -g_eff.n.
  *   Violated -> AMIGO_ERR_UNREACHABLE.
- * - Escape guard (Jacobi test, documented choice): in the rotating frame the Jacobi integral
- *   C_J = 1/2 |v|^2 - 1/2 |w x (r - r_C)|^2 - U is conserved after the burn. A robot whose C_J is
- *   below the value C_crit of the zero-velocity surface through the body's lowest saddle
- *   (equilibrium) point cannot leave the region around the body: it cannot escape. C_crit is
- *   computed once in amigo_planner_create() as min over azimuths (n_crit_azimuths rays from C in the
- *   equatorial plane z = z_C) of the max along the ray of V_eff = -U - 1/2 |w x (r - r_C)|^2 (exact
- *   polyhedron, parabolic refinement). The "local Jacobi escape speed" at r is
- *   v_esc_J(r) = sqrt(2 (C_crit + U(r) + 1/2 |w x (r - r_C)|^2)): a state with |v| = v_esc_J has
- *   C_J = C_crit. A plan is refused with AMIGO_ERR_ESCAPE when the launch speed (impulsive) or the
- *   burn-end speed (finite) exceeds escape_speed_frac v_esc_J (default 0.95, i.e. 10 % margin in
- *   energy), or when the local two-body escape speed sqrt(2U) would be exceeded by the inertial speed
- *   |v + w x (r - r_C)| (a second, cruder guard kept for bodies with no saddle, e.g. not spinning).
+ * - Escape guard (documented choice). A converged plan lands by construction; the guard refuses
+ *   plans flown so fast that a small dispersion could leave the body. The state after the burn
+ *   (impulsive: at launch) must satisfy |v_N| <= escape_speed_frac sqrt(2 U(r)) with the INERTIAL
+ *   velocity v_N = v + w x (r - r_C): the local two-body escape speed, with margin (default 0.9,
+ *   i.e. inertial two-body energy 1/2 v_N^2 - U <= -0.19 U < 0). Using the inertial speed makes
+ *   the guard direction-aware (prograde hops at Bennu's equator start with w x r = 0.11 m/s).
+ *   Optional stricter test (jacobi_guard = 1): in the rotating frame the Jacobi integral
+ *   C_J = 1/2 |v|^2 - 1/2 |w x (r - r_C)|^2 - U is conserved after the burn, and a robot with C_J below
+ *   the value C_crit of the zero-velocity surface through the body's lowest saddle (equilibrium)
+ *   point cannot leave the region around the body. C_crit is computed once in amigo_planner_create()
+ *   as min over azimuths (n_crit_azimuths rays from C in the equatorial plane z = z_C) of the max
+ *   along the ray of V_eff = -U - 1/2 |w x (r - r_C)|^2 (exact polyhedron, parabolic refinement), and
+ *   the local Jacobi escape speed is v_esc_J(r) = sqrt(2 (C_crit + U(r) + 1/2 |w x (r - r_C)|^2));
+ *   jacobi_guard = 1 also requires |v| <= escape_speed_frac v_esc_J. (Itokawa's surface lies below
+ *   C_crit; much of Bennu's surface is already above it at rest — C_crit -0.0243 m^2/s^2 against
+ *   ~-0.0225 at rest at mid latitudes — so there the test refuses every hop and is off by default.)
+ *   Violations -> AMIGO_ERR_ESCAPE.
  * - Terrain: the flown (exact) path sampled every terrain_sample_s seconds: every sample except those
  *   within terrain_end_m of launch or landing must be above the surface by terrain_clearance_m, and
  *   no chord between consecutive samples may hit the mesh (ray cast); the first surface crossing must
@@ -123,7 +131,8 @@ typedef struct amigo_planner_params {
     double burn_max_s;           /**< [s] longest burn allowed, > 0 (default 3600) */
     /* constraints */
     double cone_half_angle_rad;  /**< [rad] launch/burn direction within this of the normal, (0, pi/2) (default 60 deg) */
-    double escape_speed_frac;    /**< [-] speed <= this x local Jacobi escape speed, (0, 1] (default 0.95) */
+    double escape_speed_frac;    /**< [-] inertial speed <= this x sqrt(2U) (and, with jacobi_guard, speed <= this x v_esc_J), (0, 1] (default 0.9) */
+    int jacobi_guard;            /**< [-] 1: also apply the Jacobi test (see file comment); default 0 */
     double terrain_clearance_m;  /**< [m] minimum altitude along the path away from the ends, >= 0 (default 0.05) */
     double terrain_end_m;        /**< [m] samples within this of launch or landing are exempt, >= 0 (default 2) */
     double terrain_sample_s;     /**< [s] sampling of the exact path for the terrain test, > 0 (default 10) */
@@ -138,7 +147,7 @@ typedef struct amigo_planner_params {
     int n_nodes_burn;            /**< [-] tube nodes on the burn, >= 2 (default 12) */
     int n_nodes_coast;           /**< [-] tube nodes on the coast, >= 2 (default 48) */
     double tube_tol_m;           /**< [m] tube fixed-point tolerance on the landing, > 0 (default 2e-3) */
-    int max_tube_iter;           /**< [-] tube re-samplings, >= 1 (default 8) */
+    int max_tube_iter;           /**< [-] tube re-samplings, >= 1 (default 16) */
     int verify;                  /**< [-] 1: exact re-propagation check of every plan (default 1) */
     int max_polish;              /**< [-] exact-check corrections, >= 0 (default 2) */
     /* time of flight */
@@ -198,7 +207,7 @@ typedef struct amigo_planner_ballistic_result {
     double tof_s;             /**< [s] time of flight */
     double dv_mps;            /**< [m/s] |v0| */
     double cone_angle_rad;    /**< [rad] angle between v0 and the launch normal */
-    double escape_ratio;      /**< [-] |v0| / v_esc_J(launch) */
+    double escape_ratio;      /**< [-] |v0 + w x (r0 - r_C)| / sqrt(2 U(r0)) */
     double miss_m;            /**< [m] |r(tof) - target| on the Newton model */
     int iterations;           /**< [-] Newton iterations (summed over tube passes) */
 } amigo_planner_ballistic_result;
@@ -232,7 +241,7 @@ typedef struct amigo_planner_hop {
     double impulsive_dv_mps;        /**< [m/s] Delta-v of the impulsive solution (initial guess) */
     double impulsive_tof_s;         /**< [s] its time of flight */
     double jacobi_m2ps2;            /**< [m^2/s^2] C_J after the burn */
-    double escape_ratio;            /**< [-] |v burn end| / v_esc_J(burn end) */
+    double escape_ratio;            /**< [-] inertial speed / sqrt(2U) at burn end */
     double min_clearance_m;         /**< [m] smallest altitude of the checked samples (NAN when none) */
     int verified;                   /**< [-] 1 when landing comes from the exact propagation */
     int iterations;                 /**< [-] Newton iterations in all */
@@ -295,7 +304,10 @@ amigo_status amigo_planner_hop_path(amigo_planner *pl, const amigo_planner_hop *
 /**
  * Exact re-propagation of a planned hop's burn from rest (the thrust as in the file comment) with
  * amigo_orbit_propagate: the burn-end state.
- * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_INTEGRATOR
+ * @param r0_PO_A_m [m] start (at rest), A; @param burn_dir_A [-] direction (normalised here), A
+ * @param burn_s [s] > 0; @param r_A_m out [m]; @param v_A_mps out [m/s] relative to A
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_RANGE (zero direction, burn_s <= 0),
+ *         AMIGO_ERR_TERRAIN (the burn arc crosses the surface downwards), AMIGO_ERR_INTEGRATOR
  */
 amigo_status amigo_planner_fly_burn(amigo_planner *pl, const double r0_PO_A_m[3], const double burn_dir_A[3],
                                     double burn_s, double r_A_m[3], double v_A_mps[3]);

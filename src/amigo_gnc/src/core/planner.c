@@ -13,8 +13,10 @@
 #define ARC_N 30
 #define ARC_NCOL 4
 #define MAX_SAMPLES 4096
+/* tube passes: trust region on the unknowns, relative */
+#define TUBE_TRUST 0.3
 
-typedef enum model_kind { MODEL_EXACT = 0, MODEL_TUBE = 1 } model_kind;
+typedef enum model_kind { MODEL_EXACT = 0, MODEL_TUBE = 1, MODEL_STATIC = 2 } model_kind;
 
 /* thrust of the burn: a_T = F / (m0 - mdot t) u, t from the burn start */
 typedef struct burn_def {
@@ -31,12 +33,14 @@ struct amigo_planner {
     amigo_planner_params p;
     const amigo_polygrav *g;
     const amigo_bvh *b;
-    double gm, omega[3], rC[3], jcrit, mdot;
+    double gm, omega[3], rC[3], jcrit, mdot, soft2;
     /* model used by the Newton arcs */
     model_kind kind;
     double t_model; /* absolute time of the current model evaluation (set by the arc rhs) */
     size_t n_tube;
     tube_node tube[AMIGO_PLANNER_MAX_NODES];
+    /* static surrogate: affine exact-field models at the two (lifted) ends, blended along the chord */
+    double st_r[2][3], st_g[2][3], st_H[2][6], st_U[2], st_dhat[3], st_d;
     burn_def burn;      /* burn of the planner's arcs */
     burn_def burn_x;    /* burn of the exact check */
     amigo_orbit_params op_mb, op_mc; /* model field: burn (thrust extra), coast */
@@ -69,7 +73,8 @@ amigo_planner_params amigo_planner_params_default(void)
     p.propellant_kg = 0.010;
     p.burn_max_s = 3600.0;
     p.cone_half_angle_rad = 60.0 * AMIGO_PI / 180.0;
-    p.escape_speed_frac = 0.95;
+    p.escape_speed_frac = 0.9;
+    p.jacobi_guard = 0;
     p.terrain_clearance_m = 0.05;
     p.terrain_end_m = 2.0;
     p.terrain_sample_s = 30.0;
@@ -83,7 +88,7 @@ amigo_planner_params amigo_planner_params_default(void)
     p.n_nodes_burn = 12;
     p.n_nodes_coast = 48;
     p.tube_tol_m = 2e-3;
-    p.max_tube_iter = 8;
+    p.max_tube_iter = 16;
     p.verify = 1;
     p.max_polish = 2;
     p.tof_min_frac = 0.35;
@@ -105,6 +110,7 @@ amigo_status amigo_planner_params_validate(const amigo_planner_params *p)
     if (p->mass_flow != 0 && p->mass_flow != 1) return AMIGO_ERR_PARAM;
     if (!pos(p->cone_half_angle_rad) || !(p->cone_half_angle_rad < 0.5 * AMIGO_PI)) return AMIGO_ERR_PARAM;
     if (!pos(p->escape_speed_frac) || p->escape_speed_frac > 1.0) return AMIGO_ERR_PARAM;
+    if (p->jacobi_guard != 0 && p->jacobi_guard != 1) return AMIGO_ERR_PARAM;
     if (!isfinite(p->terrain_clearance_m) || p->terrain_clearance_m < 0.0) return AMIGO_ERR_PARAM;
     if (!isfinite(p->terrain_end_m) || p->terrain_end_m < 0.0) return AMIGO_ERR_PARAM;
     if (!pos(p->terrain_sample_s) || !pos(p->land_tol_m) || !pos(p->newton_tol_m) || !pos(p->max_step_frac))
@@ -128,7 +134,9 @@ static void pointmass(const amigo_planner *pl, const double r[3], amigo_field_sa
 {
     double d[3];
     amigo_v3_sub(d, r, pl->rC);
-    double r2 = amigo_v3_dot(d, d), rn = sqrt(r2), r3 = r2 * rn, r5 = r3 * r2;
+    /* softened (Plummer) point mass: the base of the tube model must stay finite on trial paths that
+       cross the body far from the reference (the corrections make it exact on the reference) */
+    double r2 = amigo_v3_dot(d, d) + pl->soft2, rn = sqrt(r2), r3 = r2 * rn, r5 = r3 * r2;
     s->U_m2ps2 = pl->gm / rn;
     for (int i = 0; i < 3; ++i) s->g_A_mps2[i] = -pl->gm * d[i] / r3;
     s->H_A_ps2[0] = pl->gm * (3.0 * d[0] * d[0] / r5 - 1.0 / r3);
@@ -180,6 +188,25 @@ static amigo_status model_eval(const void *ctx, const double r[3], amigo_field_s
     const amigo_planner *pl = (const amigo_planner *)ctx;
     if (pl->kind == MODEL_EXACT) return amigo_polygrav_eval(pl->g, r, out);
     amigo_field_sample s;
+    if (pl->kind == MODEL_STATIC) {
+        double d0[3], b = 0.0;
+        amigo_v3_sub(d0, r, pl->st_r[0]);
+        b = amigo_v3_dot(d0, pl->st_dhat) / pl->st_d;
+        if (b < 0.0) b = 0.0;
+        if (b > 1.0) b = 1.0;
+        memset(&s, 0, sizeof s);
+        for (int e = 0; e < 2; ++e) {
+            double wgt = e ? b : 1.0 - b, d[3], hd[3];
+            amigo_v3_sub(d, r, pl->st_r[e]);
+            amigo_sym6_mul_v3(hd, pl->st_H[e], d);
+            s.U_m2ps2 += wgt * (pl->st_U[e] + amigo_v3_dot(pl->st_g[e], d));
+            for (int i = 0; i < 3; ++i) s.g_A_mps2[i] += wgt * (pl->st_g[e][i] + hd[i]);
+            for (int i = 0; i < 6; ++i) s.H_A_ps2[i] += wgt * pl->st_H[e][i];
+        }
+        if (!amigo_v3_isfinite(s.g_A_mps2)) return AMIGO_ERR_NONFINITE;
+        *out = s;
+        return AMIGO_OK;
+    }
     pointmass(pl, r, &s);
     double rr[3], dg[3], dH[6], d[3], hd[3];
     tube_at(pl, pl->t_model, rr, dg, dH);
@@ -227,12 +254,28 @@ static amigo_status tube_build(amigo_planner *pl, size_t n, const double *t, con
     return AMIGO_OK;
 }
 
-/* static surrogate: one node at r_m (constant offset and gradient) */
-static amigo_status tube_static(amigo_planner *pl, const double r_m[3])
+/* static surrogate (tof scan, first tube pass): the exact field's affine expansions about the launch
+   and target points lifted 1 m along their normals (exterior side), blended linearly along the chord */
+static amigo_status static_build(amigo_planner *pl, const double r0[3], const double n0[3], const double rt[3],
+                                 const double nt[3])
 {
-    double t = 0.0, v[1][3] = {{0.0, 0.0, 0.0}}, r[1][3];
-    amigo_v3_copy(r[0], r_m);
-    return tube_build(pl, 1, &t, (const double(*)[3])r, (const double(*)[3])v);
+    double pts[6];
+    amigo_v3_axpy(pts, r0, 1.0, n0);
+    amigo_v3_axpy(pts + 3, rt, 1.0, nt);
+    amigo_field_sample fs[2];
+    amigo_status st = amigo_polygrav_eval_batch(pl->g, 2, pts, fs, 1);
+    if (st < 0) return st;
+    for (int e = 0; e < 2; ++e) {
+        amigo_v3_copy(pl->st_r[e], pts + 3 * e);
+        amigo_v3_copy(pl->st_g[e], fs[e].g_A_mps2);
+        memcpy(pl->st_H[e], fs[e].H_A_ps2, sizeof fs[e].H_A_ps2);
+        pl->st_U[e] = fs[e].U_m2ps2;
+    }
+    amigo_v3_sub(pl->st_dhat, pts + 3, pts);
+    pl->st_d = amigo_v3_normalize(pl->st_dhat);
+    if (!(pl->st_d > 0.0)) return AMIGO_ERR_RANGE;
+    pl->kind = MODEL_STATIC;
+    return AMIGO_OK;
 }
 
 /* ------------------------------------------------------------------ arcs */
@@ -374,11 +417,16 @@ static amigo_status run_finite(amigo_planner *pl, const double r0[3], const doub
 }
 
 /* Newton on x (3 unknowns): mode 0 ballistic (x = v0), 1 finite (x = w). Returns the initial miss. */
+/* trust > 0: the unknowns may move at most trust |x| from the start; at that boundary the arc is
+   evaluated there (samples recorded) and AMIGO_INFO_CLAMPED returned (the tube is then re-sampled) */
 static amigo_status newton(amigo_planner *pl, int finite, const double r0[3], const double rt[3], double tof,
-                           double x[3], int rec, double *miss0, double *miss, int *iters, double xb[6])
+                           double x[3], int rec, double trust, double *miss0, double *miss, int *iters, double xb[6])
 {
-    double F[3], J[9], Ji[9], xx[3];
+    double F[3], J[9], Ji[9], xx[3], xs[3];
     amigo_v3_copy(xx, x);
+    amigo_v3_copy(xs, x);
+    const double rad = trust * amigo_v3_norm(x);
+    int clamped = 0;
     for (int it = 0;; ++it) {
         amigo_status st = finite ? run_finite(pl, r0, xx, tof, rec, F, J, xb)
                                  : run_ballistic(pl, r0, xx, tof, rec, F, J, NULL);
@@ -388,11 +436,11 @@ static amigo_status newton(amigo_planner *pl, int finite, const double r0[3], co
         double e = amigo_v3_norm(res);
         if (!isfinite(e)) return AMIGO_ERR_CONVERGENCE;
         if (it == 0 && miss0) *miss0 = e;
-        if (e <= pl->p.newton_tol_m) {
+        if (e <= pl->p.newton_tol_m || clamped) {
             amigo_v3_copy(x, xx);
             if (miss) *miss = e;
             if (iters) *iters += it;
-            return AMIGO_OK;
+            return clamped ? AMIGO_INFO_CLAMPED : AMIGO_OK;
         }
         if (it >= pl->p.max_iter) return AMIGO_ERR_CONVERGENCE;
         if (amigo_m33_inv(Ji, J) == 0.0) return AMIGO_ERR_CONVERGENCE;
@@ -402,36 +450,55 @@ static amigo_status newton(amigo_planner *pl, int finite, const double r0[3], co
         if (nd > lim && lim > 0.0) amigo_v3_scale(dx, lim / nd, dx);
         for (int i = 0; i < 3; ++i) xx[i] -= dx[i];
         if (!amigo_v3_isfinite(xx)) return AMIGO_ERR_CONVERGENCE;
+        if (rad > 0.0) {
+            double d[3];
+            amigo_v3_sub(d, xx, xs);
+            double nd2 = amigo_v3_norm(d);
+            if (nd2 > rad) {
+                amigo_v3_axpy(xx, xs, rad / nd2, d);
+                clamped = 1;
+            }
+        }
     }
 }
 
 /* Newton with the tube fixed point (fast) or on the exact field */
 static amigo_status solve(amigo_planner *pl, int finite, const double r0[3], const double rt[3], double tof,
-                          double x[3], const double r_static[3], double *miss, int *iters, double xb[6])
+                          double x[3], double *miss, int *iters, double xb[6])
 {
     double xx[3];
     amigo_v3_copy(xx, x);
     if (!pl->p.fast) {
         pl->kind = MODEL_EXACT;
-        amigo_status st = newton(pl, finite, r0, rt, tof, xx, 0, NULL, miss, iters, xb);
+        amigo_status st = newton(pl, finite, r0, rt, tof, xx, 0, 0.0, NULL, miss, iters, xb);
         if (st == AMIGO_OK) amigo_v3_copy(x, xx);
         return st;
     }
-    amigo_status st = tube_static(pl, r_static);
-    if (st < 0) return st;
+    pl->kind = MODEL_STATIC; /* built by the caller (static_build) */
+    amigo_status st = AMIGO_ERR_CONVERGENCE;
     for (int pass = 0; pass <= pl->p.max_tube_iter; ++pass) {
         double m0 = INFINITY;
-        st = newton(pl, finite, r0, rt, tof, xx, 1, &m0, miss, iters, xb);
-        if (st < 0) return st;
-        if (pass > 0 && m0 <= pl->p.tube_tol_m) {
+        /* pass 0 on the static surrogate; then on tubes, within a trust region (the tube is accurate
+           only near its reference path) */
+        st = newton(pl, finite, r0, rt, tof, xx, 1, pass > 0 ? TUBE_TRUST : 0.0, &m0, miss, iters, xb);
+        if (st < 0) break;
+        if (pass > 0 && st == AMIGO_OK && m0 <= pl->p.tube_tol_m) {
             amigo_v3_copy(x, xx);
             return AMIGO_OK;
         }
-        /* re-sample the exact field on the converged path */
+        /* re-sample the exact field on the new path */
         st = tube_build(pl, pl->n_smp, pl->smp_t, (const double(*)[3])pl->smp_r, (const double(*)[3])pl->smp_v);
         if (st < 0) return st;
+        st = AMIGO_ERR_CONVERGENCE;
     }
-    return AMIGO_ERR_CONVERGENCE;
+    if (st != AMIGO_ERR_CONVERGENCE) return st;
+    /* the tube did not settle (e.g. long lobs far from the surrogate): Newton on the exact field from
+       the start point (slow but robust) */
+    pl->kind = MODEL_EXACT;
+    amigo_v3_copy(xx, x);
+    st = newton(pl, finite, r0, rt, tof, xx, 0, 0.0, NULL, miss, iters, xb);
+    if (st == AMIGO_OK) amigo_v3_copy(x, xx);
+    return st;
 }
 
 /* ------------------------------------------------------------------ create */
@@ -491,6 +558,10 @@ amigo_status amigo_planner_create(const amigo_planner_params *p, const amigo_pol
     pl->b = b;
     pl->gm = amigo_polygrav_gm(g);
     amigo_polygrav_com(g, pl->rC);
+    {
+        double rv = cbrt(3.0 * amigo_polygrav_volume(g) / (4.0 * AMIGO_PI));
+        pl->soft2 = 0.09 * rv * rv; /* softening length 0.3 x the volume-equivalent radius */
+    }
     amigo_orbit_spin_from_period(p->period_s, pl->omega);
     pl->mdot = p->mass_flow ? p->thrust_N / (p->isp_s * AMIGO_PLANNER_G0) : 0.0;
     pl->burn.F = pl->burn_x.F = p->thrust_N;
@@ -570,20 +641,19 @@ amigo_status amigo_planner_project(const amigo_planner *pl, const double r_PO_A_
     return amigo_surface_closest(pl->b, r_PO_A_m, out);
 }
 
-/* escape guard at state (r, v): AMIGO_ERR_ESCAPE or OK; ratio out */
+/* escape guard at state (r, v) (see planner.h): AMIGO_ERR_ESCAPE or OK; ratio = inertial speed / sqrt(2U) */
 static amigo_status escape_check(const amigo_planner *pl, const double r[3], const double v[3], double *ratio)
 {
     double ve, U;
     amigo_status st = esc_speed(pl, r, &ve, &U);
     if (st < 0) return st;
-    double sp = amigo_v3_norm(v);
-    *ratio = ve > 0.0 ? sp / ve : INFINITY;
     double rho[3], wxr[3], vn[3];
     amigo_v3_sub(rho, r, pl->rC);
     amigo_v3_cross(wxr, pl->omega, rho);
     amigo_v3_add(vn, v, wxr);
-    if (*ratio > pl->p.escape_speed_frac) return AMIGO_ERR_ESCAPE;
-    if (amigo_v3_dot(vn, vn) >= 2.0 * U) return AMIGO_ERR_ESCAPE;
+    *ratio = amigo_v3_norm(vn) / sqrt(2.0 * U);
+    if (!(*ratio <= pl->p.escape_speed_frac)) return AMIGO_ERR_ESCAPE;
+    if (pl->p.jacobi_guard && !(amigo_v3_norm(v) <= pl->p.escape_speed_frac * ve)) return AMIGO_ERR_ESCAPE;
     return AMIGO_OK;
 }
 
@@ -591,7 +661,7 @@ static amigo_status escape_check(const amigo_planner *pl, const double r[3], con
 
 typedef struct hop_geom {
     amigo_surface_point s0, st;
-    double d, g, tof_ref, r_static[3];
+    double d, g, tof_ref;
 } hop_geom;
 
 static amigo_status geom(amigo_planner *pl, const double r0[3], const double rt[3], hop_geom *h)
@@ -611,12 +681,7 @@ static amigo_status geom(amigo_planner *pl, const double r0[3], const double rt[
     if (st < 0) return st;
     h->g = amigo_v3_norm(a);
     h->tof_ref = sqrt(2.0 * h->d / h->g);
-    double nm[3];
-    amigo_v3_add(nm, h->s0.n_A, h->st.n_A);
-    amigo_v3_normalize(nm);
-    for (int i = 0; i < 3; ++i)
-        h->r_static[i] = 0.5 * (h->s0.p_PO_A_m[i] + h->st.p_PO_A_m[i]) + 0.25 * h->d * nm[i];
-    return AMIGO_OK;
+    return static_build(pl, h->s0.p_PO_A_m, h->s0.n_A, h->st.p_PO_A_m, h->st.n_A);
 }
 
 /* uniform-gravity initial guess v0 = d/tof - a tof / 2 (a = effective gravity at launch) */
@@ -650,11 +715,10 @@ static amigo_status ballistic_solve(amigo_planner *pl, const hop_geom *h, double
     guess_v0(pl, h, tof, x);
     amigo_status st;
     if (stat) {
-        st = tube_static(pl, h->r_static);
-        if (st < 0) return st;
-        st = newton(pl, 0, h->s0.p_PO_A_m, h->st.p_PO_A_m, tof, x, 0, NULL, miss, iters, NULL);
+        pl->kind = MODEL_STATIC;
+        st = newton(pl, 0, h->s0.p_PO_A_m, h->st.p_PO_A_m, tof, x, 0, 0.0, NULL, miss, iters, NULL);
     } else {
-        st = solve(pl, 0, h->s0.p_PO_A_m, h->st.p_PO_A_m, tof, x, h->r_static, miss, iters, NULL);
+        st = solve(pl, 0, h->s0.p_PO_A_m, h->st.p_PO_A_m, tof, x, miss, iters, NULL);
     }
     if (st == AMIGO_OK) amigo_v3_copy(v0, x);
     return st;
@@ -919,7 +983,7 @@ static amigo_status hop_plan(amigo_planner *pl, const hop_geom *h, double tof_in
     if (!(tc > 0.05 * tof)) tc = 0.05 * tof;
     double w[3], xb[6], miss = NAN;
     amigo_v3_scale(w, Tb / dv_imp, v0);
-    st = solve(pl, 1, r0, rt, tc, w, h->r_static, &miss, &iters, xb);
+    st = solve(pl, 1, r0, rt, tc, w, &miss, &iters, xb);
     if (st < 0) return st;
     Tb = amigo_v3_norm(w);
     double u[3];

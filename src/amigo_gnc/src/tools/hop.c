@@ -42,7 +42,8 @@ static void usage(FILE *f)
             "  --mass KG           [kg] robot mass (default 1.055459)\n"
             "  --isp S             [s] specific impulse (default 60, assumed)\n"
             "  --cone-deg D        [deg] launch cone half-angle about the normal (default 60)\n"
-            "  --escape-frac F     [-] speed limit as a fraction of the local Jacobi escape speed (default 0.95)\n"
+            "  --escape-frac F     [-] escape guard: inertial speed after the burn <= F sqrt(2U) (default 0.9)\n"
+            "  --jacobi-guard      also refuse speeds above F x the local Jacobi escape speed (planner.h)\n"
             "  --exact             Newton on the exact field (slow) instead of the tube model\n"
             "  --no-verify         skip the exact re-propagation check (landing from the model)\n"
             "  --data-dir DIR      data directory for named bodies (default %s)\n"
@@ -100,7 +101,7 @@ static void pv(const char *k, const double v[3], const char *sep)
 static const char *why(amigo_status st)
 {
     switch (st) {
-    case AMIGO_ERR_ESCAPE: return "the hop would escape the body (escape guard: speed above the allowed fraction of the local Jacobi escape speed)";
+    case AMIGO_ERR_ESCAPE: return "the hop would escape the body (escape guard: speed above the allowed fraction of the local escape speed)";
     case AMIGO_ERR_TERRAIN: return "the trajectory hits the terrain before the target";
     case AMIGO_ERR_UNREACHABLE: return "the target is unreachable under the constraints (launch cone, lift-off, burn time or propellant)";
     case AMIGO_ERR_CONVERGENCE: return "the shooting did not converge";
@@ -123,6 +124,7 @@ int main(int argc, char **argv)
         if (strcmp(a, "--zero-based") == 0) { zero_based = 1; continue; }
         if (strcmp(a, "--exact") == 0) { pp.fast = 0; continue; }
         if (strcmp(a, "--no-verify") == 0) { pp.verify = 0; continue; }
+        if (strcmp(a, "--jacobi-guard") == 0) { pp.jacobi_guard = 1; continue; }
         if (i + 1 >= argc) return bad("missing value after", a);
         const char *v = argv[++i];
         double x;
