@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "amigo_swarm/link.h"
+#include "amigo_swarm/link_watchdog.h"
 
 static void usage(FILE *f)
 {
@@ -52,7 +53,7 @@ static int parse_double(const char *s, double *v)
     return errno == 0 && e != s && *e == '\0' && isfinite(*v);
 }
 
-#define MAX_SEQ 65536
+#define MAX_SEQ AMIGO_LINK_SEQ_MAX
 
 int main(int argc, char **argv)
 {
@@ -122,18 +123,21 @@ int main(int argc, char **argv)
         return 2;
     }
 
-    static unsigned char seen[MAX_SEQ];
+    static amigo_link_seqset seqs;
+    amigo_link_seqset_init(&seqs);
+    amigo_link_watchdog_params wdp = {watchdog};
+    amigo_link_watchdog wd;
+    amigo_link_watchdog_init(&wdp, &wd);
     static amigo_link_command cmds[256];
     static amigo_link_estimate ests[64];
     static amigo_link_telemetry tels[256];
     static amigo_link_plan plans[8];
     const double t0 = now_s();
-    double t = 0, next_cmd = 0, next_est = 0, next_tel = 0, last_hb = -1e9, safe_since = 0, safe_time = 0;
-    double max_hb_gap = 0, first_hb = -1;
+    double t = 0, next_cmd = 0, next_est = 0, next_tel = 0;
     double max_delay = 0;
     unsigned long late = 0;
-    unsigned long sent = 0, n_tel = 0, n_samples = 0, dups = 0, injected = 0, foreign = 0;
-    uint32_t received = 0, last_contig = 0, seq_tel = 0, safe_events = 0, max_seq = 0;
+    unsigned long sent = 0, n_tel = 0, n_samples = 0, injected = 0, foreign = 0;
+    uint32_t seq_tel = 0;
     int mode = AMIGO_LINK_MODE_SAFE; /* a robot starts safe until it hears the mothership */
     amigo_link_telemetry last_tel;
     memset(&last_tel, 0, sizeof last_tel);
@@ -188,43 +192,33 @@ int main(int argc, char **argv)
                 for (size_t k = 0; k < n; ++k) {
                     ++n_samples;
                     if (strcmp(cmds[k].robot, robot) != 0) continue;
-                    uint32_t s = cmds[k].seq;
-                    if (s == 0 || s >= MAX_SEQ) { ++foreign; continue; }
-                    if (seen[s]) { ++dups; continue; }
-                    seen[s] = 1;
-                    ++received;
+                    int is_new = 0;
+                    if (amigo_link_seqset_add(&seqs, cmds[k].seq, &is_new) != AMIGO_OK) { ++foreign; continue; }
+                    if (!is_new) continue;
                     double delay = t0 + t - cmds[k].stamp_s;
                     if (delay > max_delay) max_delay = delay;
                     if (delay > 1.0) ++late;
-                    if (s > max_seq) max_seq = s;
-                    while (last_contig + 1 < MAX_SEQ && seen[last_contig + 1]) ++last_contig;
                 }
             if (amigo_link_take_estimates(l, ests, 64, &n) == AMIGO_OK)
                 for (size_t k = 0; k < n; ++k) {
                     ++n_samples;
-                    if (strcmp(ests[k].robot, robot) != 0) continue;
-                    if (first_hb >= 0 && t - last_hb > max_hb_gap) max_hb_gap = t - last_hb;
-                    if (first_hb < 0) first_hb = t;
-                    last_hb = t;
+                    if (strcmp(ests[k].robot, robot) == 0) amigo_link_watchdog_heartbeat(&wdp, &wd, t);
                 }
             if (amigo_link_take_plans(l, plans, 8, &n) == AMIGO_OK) n_samples += n;
             /* link watchdog: no heartbeat for 'watchdog' seconds -> SAFE (thrusters off) */
-            if (mode == AMIGO_LINK_MODE_NOMINAL && t - last_hb > watchdog) {
-                mode = AMIGO_LINK_MODE_SAFE;
-                ++safe_events;
-                safe_since = t;
-                fprintf(stderr, "[robot %s] t=%.2f watchdog: no mothership for %.2f s -> SAFE (thrusters off)\n",
-                        robot, t, t - last_hb);
-            } else if (mode == AMIGO_LINK_MODE_SAFE && t - last_hb <= watchdog) {
-                if (safe_events > 0) {
-                    safe_time += t - safe_since;
+            amigo_link_mode md;
+            if (amigo_link_watchdog_step(&wdp, &wd, t, &md) == AMIGO_INFO_EVENT && wd.heard) {
+                if (md == AMIGO_LINK_SAFE) {
+                    fprintf(stderr, "[robot %s] t=%.2f watchdog: no mothership for %.2f s -> SAFE (thrusters off)\n",
+                            robot, t, t - wd.last_heartbeat_s);
+                } else if (wd.safe_events > 0) {
                     if (safe_log_len + 64 < sizeof safe_log)
                         safe_log_len += (size_t)snprintf(safe_log + safe_log_len, sizeof safe_log - safe_log_len,
-                                                         "%s[%.3f,%.3f]", safe_log_len ? "," : "", safe_since, t);
+                                                         "%s[%.3f,%.3f]", safe_log_len ? "," : "", wd.safe_since_s, t);
                     fprintf(stderr, "[robot %s] t=%.2f link back -> NOMINAL\n", robot, t);
                 }
-                mode = AMIGO_LINK_MODE_NOMINAL;
             }
+            mode = md == AMIGO_LINK_SAFE ? AMIGO_LINK_MODE_SAFE : AMIGO_LINK_MODE_NOMINAL;
             if (t >= next_tel) {
                 amigo_link_telemetry tm;
                 memset(&tm, 0, sizeof tm);
@@ -232,9 +226,9 @@ int main(int argc, char **argv)
                 tm.seq = ++seq_tel;
                 tm.stamp_s = t;
                 tm.mode = (uint16_t)mode;
-                tm.last_command_seq = last_contig;
-                tm.commands_received = received;
-                tm.safe_events = safe_events;
+                tm.last_command_seq = seqs.last_contiguous;
+                tm.commands_received = seqs.received;
+                tm.safe_events = wd.safe_events;
                 if ((st = amigo_link_send_telemetry(l, &tm, t)) < 0) { rc = 4; break; }
                 next_tel += 1.0 / tel_hz;
                 if (next_tel < t) next_tel = t; /* a flood asks as fast as the loop runs */
@@ -263,7 +257,8 @@ int main(int argc, char **argv)
         }
         sleep_s(tel_hz > 100.0 ? 0.0002 : 0.005);
     }
-    if (is_r && mode == AMIGO_LINK_MODE_SAFE && safe_events > 0) safe_time += t - safe_since;
+    double safe_time = wd.safe_time_s;
+    if (is_r && wd.mode == AMIGO_LINK_SAFE && wd.safe_events > 0) safe_time += t - wd.safe_since_s;
 
     amigo_link_robot_stats rs[AMIGO_LINK_MAX_ROBOTS];
     size_t nrs = 0;
@@ -292,8 +287,8 @@ int main(int argc, char **argv)
                      "\"foreign_commands\":%lu,\"safe_events\":%u,\"safe_time_s\":%.3f,\"safe_intervals\":[%s],"
                      "\"max_heartbeat_gap_s\":%.3f,\"telemetry_sent\":%u,\"mode_at_end\":%d,"
                      "\"max_command_delay_s\":%.3f,\"late_commands\":%lu",
-                received, last_contig, max_seq, dups, foreign, safe_events, safe_time, safe_log, max_hb_gap, seq_tel, mode,
-                max_delay, late);
+                seqs.received, seqs.last_contiguous, seqs.max_seq, (unsigned long)seqs.duplicates, foreign, wd.safe_events,
+                safe_time, safe_log, wd.max_gap_s, seq_tel, mode, max_delay, late);
     }
     if (is_l) fprintf(out, ",\"commands_injected\":%lu", injected);
     fprintf(out, "}\n");
