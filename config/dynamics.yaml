@@ -5,11 +5,14 @@
 # the same file as the actuator bridge). Regolith: config/contact.yaml (~contact). Initial states:
 # config/initial_states.yaml (~initial).
 
-# [s] node step: inputs are held over it, /clock advances by it per wall tick of dt_s / real_time_factor
+# [s] node step: inputs are held over it
 dt_s: 0.05
 # [-] simulated seconds per wall second (/clock runs this much faster than real time; the achieved
 # factor is reported in /diagnostics as achieved_real_time_factor)
 real_time_factor: 20.0
+# [Hz] wall-clock rate of the node's timer: each tick runs round(real_time_factor / (wall_tick_hz dt_s))
+# steps (at least 1) and publishes /clock once (every node receives /clock: 1 kHz x 30 nodes is a load)
+wall_tick_hz: 200.0
 # [s] sim-time period of odom / TF / wheel, nozzle and contact state
 publish_period_s: 0.1
 # [s] commands (nozzle_cmd, wheel_cmd) older than this (sim time) are replaced by zero thrust and zero

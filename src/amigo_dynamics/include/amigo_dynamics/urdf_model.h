@@ -79,6 +79,18 @@ amigo_status amigo_urdf_model_load_file(const char *path, const char *prefix, am
  */
 amigo_status amigo_urdf_model_load_string(const char *xml, const char *prefix, amigo_urdf_model *out, amigo_errbuf *eb);
 
+struct amigo_robot_params;
+
+/**
+ * Fill the URDF-derived fields of the robot dynamics parameters (robot.h): mass_kg, J_B_kgm2,
+ * J_wheel_kgm2, wheel_axis_B, wheel_speed_max_radps (when the URDF gives a velocity limit),
+ * r_nozzle_B_m and thrust_axis_B (relative to the CoM: the base_link origin minus r_CM_B_m),
+ * contact_shape (8 cube corners, sphere centre and radius, relative to the CoM). Every other field
+ * (thrust level, Isp, wheel torque limit, contact parameters, gravity_gradient) is left as the caller set it.
+ * @return AMIGO_OK, AMIGO_ERR_NULL
+ */
+amigo_status amigo_urdf_model_fill_robot_params(const amigo_urdf_model *m, struct amigo_robot_params *p);
+
 #ifdef __cplusplus
 }
 #endif

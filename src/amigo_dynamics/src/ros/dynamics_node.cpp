@@ -48,6 +48,7 @@ struct SimRobot {
     bool stale = true;
     bool was_in_contact = false;
     uint32_t touchdowns = 0;
+    double t_last_contact_s = -1e300;
     ros::Subscriber sub_wheel, sub_nozzle;
     ros::Publisher pub_odom, pub_wheel, pub_nozzle, pub_contact, pub_joint;
 };
@@ -72,6 +73,10 @@ public:
         pnh.getParam("robot_name_prefix", prefix);  // a naming convention, not a physical parameter
         dt_s_ = param_positive(pnh, "dt_s");
         rtf_ = param_positive(pnh, "real_time_factor");
+        wall_tick_hz_ = param_positive(pnh, "wall_tick_hz");
+        // several node steps per wall tick at high real-time factors: /clock (which every node of the
+        // graph receives) goes out once per tick, not once per step
+        steps_per_tick_ = std::max(1L, std::lround(rtf_ / (wall_tick_hz_ * dt_s_)));
         publish_period_s_ = param_positive(pnh, "publish_period_s");
         cmd_timeout_s_ = param_positive(pnh, "cmd_timeout_s");
         h_s_ = param_positive(pnh, "integrator/h_s");
@@ -87,9 +92,9 @@ public:
         tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
         for (auto &r : robots_) connect(nh, *r);
         wall0_ = std::chrono::steady_clock::now();
-        timer_ = nh.createWallTimer(ros::WallDuration(dt_s_ / rtf_), &DynamicsShim::step, this);
-        ROS_INFO("dynamics: %zu robot(s) on %s (%zu faces), dt %.4g s, RK4 h %.4g s, %.4g x real time",
-                 robots_.size(), body_.c_str(), n_faces_, dt_s_, h_s_, rtf_);
+        timer_ = nh.createWallTimer(ros::WallDuration(steps_per_tick_ * dt_s_ / rtf_), &DynamicsShim::tick, this);
+        ROS_INFO("dynamics: %zu robot(s) on %s (%zu faces), dt %.4g s (%ld per wall tick), RK4 h %.4g s, %.4g x real time",
+                 robots_.size(), body_.c_str(), n_faces_, dt_s_, steps_per_tick_, h_s_, rtf_);
     }
 
     ~DynamicsShim() {
@@ -160,20 +165,7 @@ private:
         if (s != AMIGO_OK) fatal(pnh, key + ": " + amigo_status_str(s) + ": " + eb.msg);
         amigo_robot_params &p = r->p;
         p = amigo_robot_params_default();
-        p.mass_kg = m.mass_kg;
-        for (int i = 0; i < 9; ++i) p.J_B_kgm2[i] = m.J_C_B_kgm2[i];
-        p.J_wheel_kgm2 = m.J_wheel_kgm2;
-        // positions relative to the CoM (base_link is at the CoM by construction; subtract the residual)
-        auto rel = [&](const double a[3], double out[3]) { for (int k = 0; k < 3; ++k) out[k] = a[k] - m.r_CM_B_m[k]; };
-        for (int k = 0; k < 3; ++k) p.wheel_axis_B[k] = m.wheel_axis_B[k];
-        for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) {
-            rel(m.r_nozzle_B_m[i], p.r_nozzle_B_m[i]);
-            for (int k = 0; k < 3; ++k) p.thrust_axis_B[i][k] = m.thrust_axis_B[i][k];
-        }
-        p.contact_shape.n_corners = 8;
-        for (int i = 0; i < 8; ++i) rel(m.cube_corners_B_m[i], p.contact_shape.r_corner_B_m[i]);
-        rel(m.r_sphere_B_m, p.contact_shape.r_sphere_B_m);
-        p.contact_shape.sphere_radius_m = m.sphere_radius_m;
+        require_ok(pnh, amigo_urdf_model_fill_robot_params(&m, &p), "amigo_urdf_model_fill_robot_params");
         p.thrust_max_n = thrust_max_n_;
         p.isp_s = isp_s_;
         p.wheel_torque_max_nm = wheel_torque_max_nm_;
@@ -270,7 +262,14 @@ private:
     }
 
     // ---- the step ----
-    void step(const ros::WallTimerEvent &) {
+    void tick(const ros::WallTimerEvent &) {
+        for (long i = 0; i < steps_per_tick_; ++i) step();
+        rosgraph_msgs::Clock c;
+        c.clock = ros::Time(t_s_);
+        clock_pub_.publish(c);
+    }
+
+    void step() {
         const double t_next = t_s_ + dt_s_;
         const ros::Time now(t_s_);
         for (auto &rp : robots_) {
@@ -301,9 +300,6 @@ private:
         }
         t_s_ = t_next;
         ++n_steps_;
-        rosgraph_msgs::Clock c;
-        c.clock = ros::Time(t_s_);
-        clock_pub_.publish(c);
         if (t_s_ + 1e-9 >= next_publish_s_) {
             next_publish_s_ += publish_period_s_;
             publish();
@@ -397,13 +393,17 @@ private:
         cs.max_penetration_m = std::max(0.0, depth);
         cs.altitude_m = -depth;  // depth <= 0: distance to go of the nearest point
         cs.sticking = sticking;
-        if (cs.in_contact && !r.was_in_contact) ++r.touchdowns;
+        // a touchdown: contact after at least 1 s of sim time without (not the micro-rocking of a robot at rest)
+        if (cs.in_contact && !r.was_in_contact && t_s_ - r.t_last_contact_s > 1.0) ++r.touchdowns;
+        if (cs.in_contact) r.t_last_contact_s = t_s_;
         r.was_in_contact = cs.in_contact;
         cs.touchdowns = r.touchdowns;
         (void)st;
         return cs;
     }
 
+    double wall_tick_hz_ = 0;
+    long steps_per_tick_ = 1;
     double dt_s_ = 0, rtf_ = 0, publish_period_s_ = 0, cmd_timeout_s_ = 0, h_s_ = 0, recenter_m_ = 0;
     bool gravity_gradient_ = true;
     double thrust_max_n_ = 0, isp_s_ = 0, wheel_torque_max_nm_ = 0, wheel_speed_max_radps_ = 0, tol_ = 0;

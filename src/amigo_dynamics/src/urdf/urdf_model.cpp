@@ -2,6 +2,8 @@
 // C++17; the only file of the project that includes urdfdom. See the header for the method.
 #include "amigo_dynamics/urdf_model.h"
 
+#include "amigo_dynamics/robot.h"
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <array>
@@ -261,4 +263,26 @@ extern "C" amigo_status amigo_urdf_model_load_file(const char *path, const char 
     ss << f.rdbuf();
     if (f.bad()) return amigo_errbuf_set(eb, AMIGO_ERR_IO, "urdf: cannot read '%s'", path);
     return load(ss.str(), prefix, out, eb);
+}
+
+extern "C" amigo_status amigo_urdf_model_fill_robot_params(const amigo_urdf_model *m, amigo_robot_params *p) {
+    if (!m || !p) return AMIGO_ERR_NULL;
+    auto rel = [&](const double a[3], double out[3]) {
+        for (int k = 0; k < 3; ++k) out[k] = a[k] - m->r_CM_B_m[k];
+    };
+    p->mass_kg = m->mass_kg;
+    for (int i = 0; i < 9; ++i) p->J_B_kgm2[i] = m->J_C_B_kgm2[i];
+    p->J_wheel_kgm2 = m->J_wheel_kgm2;
+    for (int k = 0; k < 3; ++k) p->wheel_axis_B[k] = m->wheel_axis_B[k];
+    if (m->wheel_max_speed_radps > 0) p->wheel_speed_max_radps = m->wheel_max_speed_radps;
+    static_assert(AMIGO_ROBOT_N_NOZZLES == AMIGO_URDF_N_NOZZLES, "nozzle count");
+    for (int i = 0; i < AMIGO_URDF_N_NOZZLES; ++i) {
+        rel(m->r_nozzle_B_m[i], p->r_nozzle_B_m[i]);
+        for (int k = 0; k < 3; ++k) p->thrust_axis_B[i][k] = m->thrust_axis_B[i][k];
+    }
+    p->contact_shape.n_corners = 8;
+    for (int i = 0; i < 8; ++i) rel(m->cube_corners_B_m[i], p->contact_shape.r_corner_B_m[i]);
+    rel(m->r_sphere_B_m, p->contact_shape.r_sphere_B_m);
+    p->contact_shape.sphere_radius_m = m->sphere_radius_m;
+    return AMIGO_OK;
 }

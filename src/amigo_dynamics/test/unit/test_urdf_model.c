@@ -11,11 +11,14 @@
  * sums carry relative errors of ~1e-12; rtol = 1e-9 leaves three digits of margin and still catches any
  * wrong term (the smallest part inertia, the wheel's 2.25e-5, is ~1e-3 of the total). Positions: the
  * printed offsets are exact to ~1e-13 m; atol = 1e-10 m.
- * Negative statuses: NULL (both entry points), IO (missing file), PARSE (malformed XML), PARAM (wrong
+ * amigo_urdf_model_fill_robot_params: the filled robot.h parameters pass amigo_robot_params_validate and
+ * carry the hand-computed values.
+ * Negative statuses: NULL (every entry point), IO (missing file), PARSE (malformed XML), PARAM (wrong
  * prefix / missing nozzle / sphere without a sphere geometry / zero mass / inertia not positive definite),
  * and the output is untouched on every failure.
  */
 #include "amigo_dynamics/urdf_model.h"
+#include "amigo_dynamics/robot.h"
 
 #include <check.h>
 #include <math.h>
@@ -164,6 +167,32 @@ START_TEST(test_prefixed_model)
 }
 END_TEST
 
+START_TEST(test_fill_robot_params)
+{
+    /* the URDF fills robot.h's parameters, which then pass the core's own validation */
+    amigo_urdf_model m = load_ok();
+    amigo_robot_params p = amigo_robot_params_default();
+    p.mass_kg = -1.0; /* must be overwritten */
+    ck_assert_int_eq(amigo_urdf_model_fill_robot_params(&m, &p), AMIGO_OK);
+    ck_assert_int_eq(amigo_robot_params_validate(&p), AMIGO_OK);
+    double M, zc, J[3];
+    hand_massprops(&M, &zc, J);
+    ck_close(p.mass_kg, M, RTOL, 0);
+    ck_close(p.J_B_kgm2[0], J[0], RTOL, 0);
+    ck_close(p.J_B_kgm2[8], J[2], RTOL, 0);
+    ck_close(p.J_wheel_kgm2, 2.25e-5, RTOL, 0);
+    ck_close(p.r_nozzle_B_m[1][1], 0.035, 0, ATOL_M);
+    ck_close(p.thrust_axis_B[5][2], 1.0, 0, 1e-12);
+    ck_assert_uint_eq(p.contact_shape.n_corners, 8);
+    ck_close(p.contact_shape.r_corner_B_m[0][2], -0.05 - zc, 0, ATOL_M);
+    ck_close(p.contact_shape.r_sphere_B_m[2], 0.55 - zc, 0, ATOL_M);
+    ck_close(p.contact_shape.sphere_radius_m, 0.5, 0, 1e-12);
+    ck_close(p.wheel_speed_max_radps, 5000.0 * 2 * 3.14159265358979323846 / 60, 1e-11, 0);
+    ck_assert_int_eq(amigo_urdf_model_fill_robot_params(NULL, &p), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_urdf_model_fill_robot_params(&m, NULL), AMIGO_ERR_NULL);
+}
+END_TEST
+
 static const char *MINI_HEAD = "<?xml version=\"1.0\"?><robot name=\"t\"><link name=\"base_link\"/>";
 
 START_TEST(test_errors_untouched)
@@ -231,6 +260,7 @@ int main(void)
     tcase_add_test(tc, test_prefixed_model);
     tcase_add_test(tc, test_errors_untouched);
     tcase_add_test(tc, test_sphere_geometry_required);
+    tcase_add_test(tc, test_fill_robot_params);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
