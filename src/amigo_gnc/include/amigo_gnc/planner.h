@@ -77,18 +77,25 @@
  * - Terrain: the flown (exact) path sampled every terrain_sample_s seconds: every sample except those
  *   within terrain_end_m of launch or landing must be above the surface by terrain_clearance_m, and
  *   no chord between consecutive samples may hit the mesh (ray cast); the first surface crossing must
- *   be the target (|landing - target| <= land_tol_m... else the path hits terrain first):
- *   AMIGO_ERR_TERRAIN.
+ *   be the target (a crossing more than terrain_end_m from it, before the planned coast time, is a
+ *   hit): AMIGO_ERR_TERRAIN. The burn arc is checked the same way (and must not cross the surface).
+ *   Without verify the same test runs on the Newton model's path sampled at the tube nodes.
  * - Actuators: burn_s <= burn_max_s and propellant <= propellant_kg, else AMIGO_ERR_UNREACHABLE.
  * - Newton not converged in max_iter -> AMIGO_ERR_CONVERGENCE.
  *
  * ## Time of flight (amigo_planner_hop with tof_s = 0, amigo_planner_dv_trade)
- * The impulsive Delta-v |v0| as a function of tof is computed on a STATIC surrogate (point mass
- * plus the exact field's offset and gradient at the hop's midpoint, lifted by a quarter of the hop
- * length: cheap) for n_tof_scan log-spaced tofs in [tof_min_frac, tof_max_frac] x sqrt(2 d / g)
+ * The impulsive Delta-v |v0| as a function of tof is computed on a STATIC surrogate (the exact
+ * field's affine expansions g(p) + H(p) (r - p) about the launch and target points p lifted 1 m along
+ * their normals, blended linearly by the position along the chord: two exact evaluations per hop,
+ * then cheap; it is also the model of the first tube pass) for n_tof_scan log-spaced tofs in [tof_min_frac, tof_max_frac] x sqrt(2 d / g)
  * (d the hop length, g the local gravity), constraints (cone, escape) checked per tof; the feasible
- * minimum is refined by golden-section search. The chosen tof is then flown with the finite burn
- * (which needs ~ the same Delta-v plus a small gravity loss, reported as dv_mps = integral of |a_T|).
+ * minimum is refined by golden-section search. When the plan at that tof fails a check of the flown
+ * path (terrain, cone/actuators of the finite burn, convergence), up to AMIGO_PLANNER_TOF_FALLBACKS
+ * other feasible scan tofs are tried by increasing Delta-v (e.g. a higher lob over a ridge); the first
+ * failure is returned when none passes. The chosen tof is then flown with the finite burn
+ * (which needs the impulsive Delta-v plus a gravity loss, ~15-20 % for these minute-long burns,
+ * reported as dv_mps = integral of |a_T|). The least-propellant tof is thus the least-IMPULSIVE-Delta-v
+ * tof on the surrogate (a documented approximation: the curve is flat near its minimum).
  *
  * ## Routes (amigo_planner_route)
  * Points [start, via..., goal] are projected onto the surface (closest point, reported); each
@@ -115,6 +122,8 @@ extern "C" {
 
 /** Standard gravity for Isp [m/s^2]. */
 #define AMIGO_PLANNER_G0 9.80665
+/** Other scan tofs tried (by increasing Delta-v) when the least-propellant one fails a check. */
+#define AMIGO_PLANNER_TOF_FALLBACKS 4
 /** Largest number of tube nodes (burn + coast). */
 #define AMIGO_PLANNER_MAX_NODES 256
 

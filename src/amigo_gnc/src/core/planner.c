@@ -470,7 +470,7 @@ static amigo_status solve(amigo_planner *pl, int finite, const double r0[3], con
     amigo_v3_copy(xx, x);
     if (!pl->p.fast) {
         pl->kind = MODEL_EXACT;
-        amigo_status st = newton(pl, finite, r0, rt, tof, xx, 0, 0.0, NULL, miss, iters, xb);
+        amigo_status st = newton(pl, finite, r0, rt, tof, xx, 1, 0.0, NULL, miss, iters, xb);
         if (st == AMIGO_OK) amigo_v3_copy(x, xx);
         return st;
     }
@@ -496,7 +496,7 @@ static amigo_status solve(amigo_planner *pl, int finite, const double r0[3], con
        the start point (slow but robust) */
     pl->kind = MODEL_EXACT;
     amigo_v3_copy(xx, x);
-    st = newton(pl, finite, r0, rt, tof, xx, 0, 0.0, NULL, miss, iters, xb);
+    st = newton(pl, finite, r0, rt, tof, xx, 1, 0.0, NULL, miss, iters, xb);
     if (st == AMIGO_OK) amigo_v3_copy(x, xx);
     return st;
 }
@@ -802,7 +802,10 @@ amigo_status amigo_planner_dv_trade(amigo_planner *pl, const double r0_PO_A_m[3]
 }
 
 /* least-Delta-v feasible tof: scan then golden section. Returns the failure of the scan when none. */
-static amigo_status choose_tof(amigo_planner *pl, const hop_geom *h, double *tof_out)
+/* alt: up to n_alt_max other feasible scan tofs, by increasing Delta-v (fallbacks when the best one
+   fails a check of the flown path, e.g. terrain: a higher lob may clear it) */
+static amigo_status choose_tof(amigo_planner *pl, const hop_geom *h, double *tof_out, double *alt, int n_alt_max,
+                               int *n_alt)
 {
     int n = pl->p.n_tof_scan;
     double lo = pl->p.tof_min_frac * h->tof_ref, hi = pl->p.tof_max_frac * h->tof_ref;
@@ -844,6 +847,16 @@ static amigo_status choose_tof(amigo_planner *pl, const hop_geom *h, double *tof
         if (fd < fb) { fb = fd; xb = d; }
     }
     *tof_out = exp(xb);
+    *n_alt = 0;
+    dvs[kb] = INFINITY;
+    while (*n_alt < n_alt_max) {
+        int km = -1;
+        for (int k = 0; k < n; ++k)
+            if (dvs[k] < INFINITY && (km < 0 || dvs[k] < dvs[km])) km = k;
+        if (km < 0) break;
+        alt[(*n_alt)++] = tofs[km];
+        dvs[km] = INFINITY;
+    }
     return AMIGO_OK;
 }
 
@@ -966,16 +979,11 @@ static amigo_status hop_plan(amigo_planner *pl, const hop_geom *h, double tof_in
     const double *r0 = h->s0.p_PO_A_m, *rt = h->st.p_PO_A_m;
     amigo_status st;
     double tof = tof_in;
-    if (tof == 0.0) {
-        st = choose_tof(pl, h, &tof);
-        if (st < 0) return st;
-    }
     /* impulsive guess on the static surrogate, constraints checked */
-    double v0[3], dv_imp, cone, ratio;
+    double v0[3], dv_imp, ratio;
     int iters = 0;
     st = trade_eval(pl, h, tof, &dv_imp, v0);
     if (st < 0) return st;
-    (void)cone;
     /* finite burn: w = Tb u, coast tc */
     double a_T = pl->p.thrust_N / pl->p.mass_kg;
     double Tb = dv_imp / a_T;
@@ -1056,6 +1064,12 @@ static amigo_status hop_plan(amigo_planner *pl, const hop_geom *h, double tof_in
         burn_budget(pl, Tb, &dv, &prop);
         if (Tb > pl->p.burn_max_s || prop > pl->p.propellant_kg) return AMIGO_ERR_UNREACHABLE;
         o.verified = 1;
+    } else {
+        /* no exact check: terrain test on the Newton model's sampled path (tube nodes) */
+        size_t ns = pl->n_smp < MAX_SAMPLES ? pl->n_smp : MAX_SAMPLES;
+        for (size_t k = 0; k < ns; ++k) amigo_v3_copy(pl->chk[k], pl->smp_r[k]);
+        st = terrain_check(pl, ns, r0, rt, &o.min_clearance_m);
+        if (st < 0) return st;
     }
     amigo_v3_copy(o.burn_dir_A, u);
     o.burn_s = Tb;
@@ -1089,7 +1103,18 @@ amigo_status amigo_planner_hop_plan(amigo_planner *pl, const double r0_PO_A_m[3]
     hop_geom h;
     amigo_status st = geom(pl, r0_PO_A_m, rt_PO_A_m, &h);
     if (st < 0) return st;
-    return hop_plan(pl, &h, tof_s, out);
+    if (tof_s > 0.0) return hop_plan(pl, &h, tof_s, out);
+    double tof, alt[AMIGO_PLANNER_TOF_FALLBACKS];
+    int n_alt = 0;
+    st = choose_tof(pl, &h, &tof, alt, AMIGO_PLANNER_TOF_FALLBACKS, &n_alt);
+    if (st < 0) return st;
+    amigo_status first = hop_plan(pl, &h, tof, out);
+    if (first != AMIGO_ERR_TERRAIN && first != AMIGO_ERR_UNREACHABLE && first != AMIGO_ERR_CONVERGENCE) return first;
+    for (int k = 0; k < n_alt; ++k) {
+        st = hop_plan(pl, &h, alt[k], out);
+        if (st == AMIGO_OK) return st;
+    }
+    return first;
 }
 
 /* ------------------------------------------------------------------ routes */

@@ -320,11 +320,34 @@ START_TEST(terrain_check_refuses_hop_through_ridge)
     amigo_planner_hop h;
     /* g ~ 2e-5 m/s^2: a 2000 s flight rises ~10 m, the ridge is 40 m */
     ck_assert_int_eq(amigo_planner_hop_plan(w.pl, a, c, 2000.0, &h), AMIGO_ERR_TERRAIN);
+    {
+        /* without the exact check the model path is terrain-tested too */
+        amigo_planner_params pv = w.pp;
+        pv.verify = 0;
+        amigo_planner *pn = NULL;
+        ck_assert_int_eq(amigo_planner_create(&pv, w.g, w.b, &pn), AMIGO_OK);
+        ck_assert_int_eq(amigo_planner_hop_plan(pn, a, c, 2000.0, &h), AMIGO_ERR_TERRAIN);
+        ck_assert_int_eq(amigo_planner_hop_plan(pn, a, c, 5500.0, &h), AMIGO_OK);
+        ck_assert_int_eq(h.verified, 0);
+        ck_assert(refly(&w, &h, NULL) <= LAND_TOL_M);
+        amigo_planner_destroy(pn);
+    }
     /* a high lob (apex ~ g tof^2 / 8 > 60 m) clears it and lands */
     amigo_status st = amigo_planner_hop_plan(w.pl, a, c, 5500.0, &h);
     ck_assert_msg(st == AMIGO_OK, "lob: %s", amigo_status_str(st));
     ck_assert(h.min_clearance_m >= w.pp.terrain_clearance_m);
     ck_assert(refly(&w, &h, NULL) <= LAND_TOL_M);
+    /* least-propellant tof: the cheapest arc hits the ridge, a fallback tof (a higher lob) clears it */
+    st = amigo_planner_hop_plan(w.pl, a, c, 0.0, &h);
+    ck_assert_msg(st == AMIGO_OK, "auto tof: %s", amigo_status_str(st));
+    ck_assert(refly(&w, &h, NULL) <= LAND_TOL_M);
+    amigo_planner_trade_point tp[12];
+    ck_assert_int_eq(amigo_planner_dv_trade(w.pl, a, c, 0.0, 0.0, 12, tp), AMIGO_OK);
+    double best = INFINITY;
+    for (int k = 0; k < 12; ++k)
+        if (tp[k].status == AMIGO_OK) best = fmin(best, tp[k].dv_mps);
+    ck_assert_msg(h.impulsive_dv_mps > best, "the cheapest scan arc (%g m/s) should be blocked, chosen %g m/s", best,
+                  h.impulsive_dv_mps);
     world_free(&w);
 }
 END_TEST
