@@ -264,6 +264,25 @@ START_TEST(escape_guard_refuses)
     ck_assert_int_eq(amigo_planner_hop_plan(w.pl, a, c, 100.0, &h), AMIGO_ERR_ESCAPE);
     /* the same hop at its least-propellant tof is fine */
     ck_assert_int_eq(amigo_planner_hop_plan(w.pl, a, c, 0.0, &h), AMIGO_OK);
+    {
+        /* the Jacobi guard (Itokawa's surface lies below C_crit): 0 < v_esc_J < sqrt(2U) at the launch
+           (C_crit + |w x r|^2 / 2 < 0), the medium hop passes it, the 100 s hop does not */
+        amigo_planner_params pj = w.pp;
+        pj.jacobi_guard = 1;
+        amigo_planner *pk = NULL;
+        ck_assert_int_eq(amigo_planner_create(&pj, w.g, w.b, &pk), AMIGO_OK);
+        double vj, burn_end_speed = amigo_v3_norm(h.burn_end_v_A_mps);
+        amigo_field_sample fs;
+        ck_assert_int_eq(amigo_planner_escape_speed(pk, a, &vj), AMIGO_OK);
+        ck_assert_int_eq(amigo_polygrav_eval(w.g, a, &fs), AMIGO_OK);
+        ck_assert(vj > 0.0 && vj < sqrt(2.0 * fs.U_m2ps2));
+        amigo_planner_hop hj;
+        ck_assert_int_eq(amigo_planner_hop_plan(pk, a, c, 0.0, &hj), AMIGO_OK);
+        ck_assert_int_eq(amigo_planner_escape_speed(pk, hj.burn_end_r_A_m, &vj), AMIGO_OK);
+        ck_assert(burn_end_speed < pj.escape_speed_frac * vj);
+        ck_assert_int_eq(amigo_planner_hop_plan(pk, a, c, 100.0, &hj), AMIGO_ERR_ESCAPE);
+        amigo_planner_destroy(pk);
+    }
     world_free(&w);
     /* Bennu: a long prograde hop along the equator starts with w x r = 0.11 m/s and is refused at a
        1500 s flight; the same hop retrograde passes (the launch cancels most of the rotation speed) */
@@ -348,6 +367,27 @@ START_TEST(terrain_check_refuses_hop_through_ridge)
         if (tp[k].status == AMIGO_OK) best = fmin(best, tp[k].dv_mps);
     ck_assert_msg(h.impulsive_dv_mps > best, "the cheapest scan arc (%g m/s) should be blocked, chosen %g m/s", best,
                   h.impulsive_dv_mps);
+    world_free(&w);
+}
+END_TEST
+
+/* a 100 m cube: outside ~3 sides its field is a point mass to ~1e-4 (no degree-2 term), so the
+   lowest saddle of V_eff = -U - w^2 rho^2 / 2 is at the synchronous radius r_eq = (GM / w^2)^(1/3) with
+   C_crit = -3/2 GM / r_eq (closed form). Tolerance 1e-3 relative: the cube's degree-4 term at
+   r_eq = 300 m and the parabolic refinement of the ray scan are both below it. */
+START_TEST(jacobi_crit_of_cube_matches_point_mass)
+{
+    world w;
+    double v[24], h = 50.0;
+    for (int k = 0; k < 8; ++k) amigo_v3_set(v + 3 * k, (k & 1) ? h : -h, (k & 2) ? h : -h, (k & 4) ? h : -h);
+    const uint32_t f[36] = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                            2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+    amigo_status st = amigo_shape_from_arrays(8, v, 12, f, 1, &w.s, NULL);
+    ck_assert(st == AMIGO_OK || st == AMIGO_INFO_FLIPPED);
+    double gm = AMIGO_G_SI * 2000.0 * 1e6, req = 300.0, wr = sqrt(gm / (req * req * req));
+    world_make(&w, &w.s, 2000.0, 2.0 * AMIGO_PI / wr, NULL);
+    double ref = -1.5 * gm / req, got = amigo_planner_jacobi_crit(w.pl);
+    ck_assert_msg(fabs(got - ref) <= 1e-3 * fabs(ref), "C_crit %.9g, point mass %.9g", got, ref);
     world_free(&w);
 }
 END_TEST
@@ -558,6 +598,7 @@ START_TEST(params_and_negative_statuses)
         pn.max_iter = 1;
         ck_assert_int_eq(amigo_planner_create(&pn, w.g, w.b, &pc), AMIGO_OK);
         ck_assert_int_eq(amigo_planner_ballistic(pc, a, c, 900.0, &br), AMIGO_ERR_CONVERGENCE);
+        ck_assert_int_eq(amigo_planner_hop_plan(pc, a, c, 900.0, &hh), AMIGO_ERR_CONVERGENCE);
         amigo_planner_destroy(pc);
     }
 
@@ -653,6 +694,7 @@ int main(void)
     tcase_add_test(tc, itokawa_short_medium_long_land_on_target);
     tcase_add_test(tc, bennu_short_medium_long_land_on_target);
     tcase_add_test(tc, route_through_waypoints_figure9);
+    tcase_add_test(tc, jacobi_crit_of_cube_matches_point_mass);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
