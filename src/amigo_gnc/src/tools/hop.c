@@ -44,6 +44,8 @@ static void usage(FILE *f)
             "  --cone-deg D        [deg] launch cone half-angle about the normal (default 60)\n"
             "  --escape-frac F     [-] escape guard: inertial speed after the burn <= F sqrt(2U) (default 0.9)\n"
             "  --jacobi-guard      also refuse speeds above F x the local Jacobi escape speed (planner.h)\n"
+            "  --trade N           add to each leg \"trade\": N points of the impulsive Delta-v against tof\n"
+            "                      [{\"tof_s\",\"dv_mps\",\"status\"}] (status 0 = feasible; dv null = no solution)\n"
             "  --exact             Newton on the exact field (slow) instead of the tube model\n"
             "  --no-verify         skip the exact re-propagation check (landing from the model)\n"
             "  --data-dir DIR      data directory for named bodies (default %s)\n"
@@ -112,7 +114,7 @@ static const char *why(amigo_status st)
 int main(int argc, char **argv)
 {
     const char *shape = NULL, *units = NULL, *data_dir = NULL;
-    int zero_based = 0, have_from = 0, have_to = 0, n_via = 0;
+    int zero_based = 0, have_from = 0, have_to = 0, n_via = 0, n_trade = 0;
     double gm = NAN, period_h = NAN, tof = 0.0, from[3], to[3], via[MAX_POINTS][3];
     amigo_planner_params pp = amigo_planner_params_default();
     for (int i = 1; i < argc; ++i) {
@@ -142,6 +144,10 @@ int main(int argc, char **argv)
             if (strcmp(a, "--gm") == 0) gm = x;
             else if (strcmp(a, "--period-h") == 0) period_h = x;
             else if (strcmp(a, "--tof") == 0) tof = x;
+            else if (strcmp(a, "--trade") == 0) {
+                if (!(x >= 2.0 && x <= 1000.0) || x != floor(x)) return bad("--trade needs an integer in [2, 1000]", v);
+                n_trade = (int)x;
+            }
             else if (strcmp(a, "--max-hop") == 0) pp.max_hop_m = x;
             else if (strcmp(a, "--thrust") == 0) pp.thrust_N = x;
             else if (strcmp(a, "--mass") == 0) pp.mass_kg = x;
@@ -245,8 +251,20 @@ int main(int argc, char **argv)
                h->burn_end_v_A_mps[2]);
         printf("\"tof_s\":%.9g,", h->tof_s);
         pv("landing_m", h->landing_A_m, ",");
-        printf("\"landing_error_m\":%.6g,\"dv_mps\":%.9g,\"propellant_kg\":%.9g}", h->landing_error_m, h->dv_mps,
+        printf("\"landing_error_m\":%.6g,\"dv_mps\":%.9g,\"propellant_kg\":%.9g", h->landing_error_m, h->dv_mps,
                h->propellant_kg);
+        if (n_trade > 0) {
+            amigo_planner_trade_point tp[1000];
+            st = amigo_planner_dv_trade(pl, h->launch_A_m, h->target_A_m, 0.0, 0.0, (size_t)n_trade, tp);
+            printf(",\"trade\":[");
+            for (int j = 0; st == AMIGO_OK && j < n_trade; ++j) {
+                printf("%s{\"tof_s\":%.6g,\"dv_mps\":", j ? "," : "", tp[j].tof_s);
+                if (isfinite(tp[j].dv_mps)) printf("%.6g", tp[j].dv_mps); else printf("null");
+                printf(",\"status\":%d}", (int)tp[j].status);
+            }
+            printf("]");
+        }
+        printf("}");
         tdv += h->dv_mps;
         tprop += h->propellant_kg;
     }
