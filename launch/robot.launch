@@ -18,6 +18,9 @@
     </node>
     <node name="hop_planner" pkg="amigo_gnc" type="hop_planner_node" output="screen">
       <param name="body" value="$(arg body)"/>
+      <param name="path_samples_per_leg" value="50"/>
+      <rosparam file="$(find amigo)/config/actuators.yaml" command="load" ns="actuators"/>
+      <rosparam file="$(find amigo)/config/planner.yaml" command="load" ns="planner"/>
     </node>
   </group>
 </launch>

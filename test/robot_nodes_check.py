@@ -67,6 +67,37 @@ class RobotNodes(unittest.TestCase):
             self.assertEqual(types.get(topic), typ, topic)
         rospy.wait_for_service("/%s/plan_hop" % r, timeout=WALL_TIMEOUT_S)
 
+    def test_plan_hop(self):
+        """plan_hop plans a ~10 m hop on Itokawa (the planner core through the node) and publishes the
+        plan and its path (latched); a degenerate request (start = goal) is refused with a reason."""
+        from amigo_msgs.msg import HopPlan
+        from amigo_msgs.srv import PlanHop, PlanHopRequest
+        from geometry_msgs.msg import Point
+        from nav_msgs.msg import Path
+        r = self.robot
+        rospy.wait_for_service("/%s/plan_hop" % r, timeout=WALL_TIMEOUT_S)
+        call = rospy.ServiceProxy("/%s/plan_hop" % r, PlanHop)
+        req = PlanHopRequest(robot=r, from_m=Point(20.0, 0.0, 200.0), via_m=[], to_m=Point(10.0, 0.0, 200.0), tof_s=0.0)
+        res = call(req)
+        self.assertTrue(res.ok, res.error)
+        self.assertGreaterEqual(len(res.plan.legs), 1)
+        leg = res.plan.legs[-1]
+        self.assertLessEqual(leg.landing_error_m, 0.25)   # issue 5: within 0.25 m of the target
+        self.assertGreater(leg.burn_s, 0.0)
+        self.assertGreater(leg.propellant_kg, 0.0)
+        self.assertEqual(res.plan.header.frame_id, "asteroid_fixed")
+        path = rospy.wait_for_message("/%s/planned_path" % r, Path, timeout=WALL_TIMEOUT_S)
+        self.assertEqual(path.header.frame_id, "asteroid_fixed")
+        self.assertGreater(len(path.poses), 2)
+        end = path.poses[-1].pose.position
+        d = ((end.x - leg.landing_m.x) ** 2 + (end.y - leg.landing_m.y) ** 2 + (end.z - leg.landing_m.z) ** 2) ** 0.5
+        self.assertLessEqual(d, 0.25, "the path does not end at the landing")
+        plan = rospy.wait_for_message("/%s/hop_plan" % r, HopPlan, timeout=WALL_TIMEOUT_S)
+        self.assertEqual(plan.robot, r)
+        bad = call(PlanHopRequest(robot=r, from_m=Point(20.0, 0.0, 200.0), via_m=[], to_m=Point(20.0, 0.0, 200.0), tof_s=0.0))
+        self.assertFalse(bad.ok)
+        self.assertNotEqual(bad.error, "")
+
     def test_tf_frames(self):
         r = self.robot
         frames = ["asteroid_fixed", "%s/base_link" % r, "%s/cube_link" % r, "%s/sphere_link" % r,

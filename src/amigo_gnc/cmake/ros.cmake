@@ -11,7 +11,7 @@ endif()
 
 add_executable(hop_planner_node "${AMIGO_GNC_DIR}/src/ros/hop_planner_node.cpp")
 amigo_ros_target(hop_planner_node)
-target_link_libraries(hop_planner_node PRIVATE amigo_gnc_core ${catkin_LIBRARIES})
+target_link_libraries(hop_planner_node PRIVATE amigo_urdf amigo_gnc_core ${catkin_LIBRARIES})
 
 # The attitude controller and the actuator bridge need the CONTROL cores (asmc.h, actuators.h).
 if(EXISTS "${AMIGO_GNC_DIR}/src/core/asmc.c" AND EXISTS "${AMIGO_GNC_DIR}/src/core/actuators.c")
