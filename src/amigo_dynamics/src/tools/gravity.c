@@ -71,6 +71,14 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/** CPU time of the calling thread (immune to time-slicing on a loaded machine). */
+static double cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 /** Strip trailing CR/LF and surrounding blanks in place. */
 static char *trim(char *s)
 {
@@ -343,16 +351,19 @@ int main(int argc, char **argv)
         } else {
             amigo_polygrav_eval_batch(g, 8, P, out, 1); /* warm-up (workspace pages, caches) */
             double nf = (double)shape.n_faces;
+            double c0 = cpu_s();
             double t0 = now_s();
             amigo_polygrav_eval_batch(g, n, P, out, 1);
             double t1 = now_s();
+            double c1 = cpu_s();
             amigo_polygrav_eval_batch(g, n, P, out, threads);
             double t2 = now_s();
             double ns1 = (t1 - t0) * 1e9 / ((double)n * nf), nsa = (t2 - t1) * 1e9 / ((double)n * nf);
             double chk = 0.0;
             for (size_t i = 0; i < n; ++i) chk += out[i].U_m2ps2;
-            fprintf(stderr, "amigo_gravity: bench %zu points x %zu faces, 1 core %.3f s, all cores %.3f s (speed-up %.2f), "
-                    "mean U %.9g m^2/s^2\n", n, shape.n_faces, t1 - t0, t2 - t1, ns1 / nsa, chk / (double)n);
+            fprintf(stderr, "amigo_gravity: bench %zu points x %zu faces, 1 core %.3f s wall (%.3f s CPU: %.3f ns per face-point), "
+                    "all cores %.3f s wall (speed-up %.2f), mean U %.9g m^2/s^2\n", n, shape.n_faces, t1 - t0, c1 - c0,
+                    (c1 - c0) * 1e9 / ((double)n * nf), t2 - t1, ns1 / nsa, chk / (double)n);
             printf("ns_per_face_point_1core: %.3f\n", ns1);
             printf("ns_per_face_point_all: %.3f\n", nsa);
         }
