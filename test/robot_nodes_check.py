@@ -98,6 +98,74 @@ class RobotNodes(unittest.TestCase):
         self.assertFalse(bad.ok)
         self.assertNotEqual(bad.error, "")
 
+    def diag_value(self, name, key):
+        from diagnostic_msgs.msg import DiagnosticArray
+        deadline = time.time() + WALL_TIMEOUT_S
+        while time.time() < deadline:
+            m = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=WALL_TIMEOUT_S)
+            for st in m.status:
+                if st.name == name:
+                    for kv in st.values:
+                        if kv.key == key:
+                            return int(kv.value)
+                    return 0
+        self.fail("no diagnostics from %s" % name)
+
+    def test_dynamics_rejects_bad_inputs(self):
+        """NaN and beyond-limit commands are rejected, counted in /diagnostics and never integrated."""
+        from amigo_msgs.msg import NozzleState, WheelState
+        from nav_msgs.msg import Odometry
+        r = self.robot
+        pub_n = rospy.Publisher("/%s/nozzle_cmd" % r, NozzleState, queue_size=10)
+        pub_w = rospy.Publisher("/%s/wheel_cmd" % r, WheelState, queue_size=10)
+        deadline = time.time() + WALL_TIMEOUT_S
+        while (pub_n.get_num_connections() == 0 or pub_w.get_num_connections() == 0) and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertGreater(pub_n.get_num_connections(), 0)
+        # let the robot settle after its start 2 mm above the surface (fall ~6 s, bounces): sim t > 60 s
+        from rosgraph_msgs.msg import Clock
+        while rospy.wait_for_message("/clock", Clock, timeout=WALL_TIMEOUT_S).clock.to_sec() < 60.0:
+            time.sleep(0.1)
+        o0 = rospy.wait_for_message("/%s/odom" % r, Odometry, timeout=WALL_TIMEOUT_S)
+        n_nan = NozzleState()
+        n_nan.header.frame_id = "%s/base_link" % r
+        n_nan.valve_period_s = 0.5
+        n_nan.thrust_n = [float("nan")] + [0.0] * 7
+        n_big = NozzleState()
+        n_big.header.frame_id = "%s/base_link" % r
+        n_big.valve_period_s = 0.5
+        n_big.on_time_s = [0.5] * 8
+        n_big.thrust_n = [1.0] * 8        # 1 N per nozzle: 33000 x the chip's 30 uN
+        w_big = WheelState()
+        w_big.header.frame_id = "%s/base_link" % r
+        w_big.torque_nm = 1.0              # 10000 x the wheel motor's limit
+        key_nan = "rejected_%s_nozzle_cmd_nonfinite" % r
+        key_big = "rejected_%s_nozzle_cmd_thrust_range" % r
+        key_w = "rejected_%s_wheel_cmd_torque_range" % r
+        for _ in range(5):
+            pub_n.publish(n_nan)
+            pub_n.publish(n_big)
+            pub_w.publish(w_big)
+            time.sleep(0.1)
+        deadline = time.time() + WALL_TIMEOUT_S
+        counts = (0, 0, 0)
+        while time.time() < deadline and min(counts) < 5:
+            counts = tuple(self.diag_value("amigo_dynamics", k) for k in (key_nan, key_big, key_w))
+        self.assertGreaterEqual(counts[0], 5, key_nan)
+        self.assertGreaterEqual(counts[1], 5, key_big)
+        self.assertGreaterEqual(counts[2], 5, key_w)
+        # never integrated: 8 N on ~1.07 kg for even one 0.05 s step gives ~0.4 m/s (metres within the
+        # second); the robot settling on its facets after the start moves ~1e-4 m/s at most: 1 cm, 1 cm/s
+        time.sleep(1.0)
+        o1 = rospy.wait_for_message("/%s/odom" % r, Odometry, timeout=WALL_TIMEOUT_S)
+        a, b = o0.pose.pose.position, o1.pose.pose.position
+        moved = ((a.x - b.x) ** 2 + (a.y - b.y) ** 2 + (a.z - b.z) ** 2) ** 0.5
+        self.assertLess(moved, 1e-2, "moved %.4g m from t=%.1f to t=%.1f s" % (moved, o0.header.stamp.to_sec(), o1.header.stamp.to_sec()))
+        v = o1.twist.twist.linear
+        self.assertLess((v.x ** 2 + v.y ** 2 + v.z ** 2) ** 0.5, 1e-2)
+        w = o1.twist.twist.angular
+        self.assertLess((w.x ** 2 + w.y ** 2 + w.z ** 2) ** 0.5, 1e-2)
+
     def test_tf_frames(self):
         r = self.robot
         frames = ["asteroid_fixed", "%s/base_link" % r, "%s/cube_link" % r, "%s/sphere_link" % r,
