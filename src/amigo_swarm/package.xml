@@ -9,6 +9,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
   <depend>amigo_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>amigo_dynamics</depend>
   <depend>amigo_gnc</depend>
 </package>

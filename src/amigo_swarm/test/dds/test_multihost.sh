@@ -131,6 +131,12 @@ if [ -n "$BRIDGE" ] && [ $ROS = 1 ]; then
   inr env ROS_MASTER_URI=http://127.0.0.1:11311 ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1 ROS_HOME="$D/ros_R" \
     timeout $(( DURATION + 5 )) rostopic echo -p /amigo1/link/command >"$D/ros_commands.csv" 2>"$D/ros_echo.err" & PIDS+=($!)
   ROBOT_PID=${PIDS[-2]}
+  # ROS 1 connects subscribers asynchronously: start commanding once the echo listens on the bridge
+  for k in $(seq 100); do
+    inr env ROS_MASTER_URI=http://127.0.0.1:11311 ROS_HOME="$D/ros_R" rostopic info /amigo1/link/command 2>/dev/null \
+      | sed -n '/Subscribers:/,$p' | grep -q '\*' && break
+    sleep 0.2
+  done
 else
   inr env CYCLONEDDS_URI="file://$D/r.xml" "$NODE" robot --name amigo1 --watchdog 1.0 --duration "$DURATION" \
     >"$D/robot.json" 2>"$D/robot.err" & PIDS+=($!)
