@@ -67,6 +67,7 @@
  *   C_J = 1/2 |v|^2 - 1/2 |w x (r - r_C)|^2 - U is conserved after the burn, and a robot with C_J below
  *   the value C_crit of the zero-velocity surface through the body's lowest saddle (equilibrium)
  *   point cannot leave the region around the body. C_crit is computed once in amigo_planner_create()
+ *   (only when jacobi_guard = 1: it costs ~240 exact evaluations, 0.15-0.4 s on the 49152-face model)
  *   as min over azimuths (n_crit_azimuths rays from C in the equatorial plane z = z_C) of the max
  *   along the ray of V_eff = -U - 1/2 |w x (r - r_C)|^2 (exact polyhedron, parabolic refinement), and
  *   the local Jacobi escape speed is v_esc_J(r) = sqrt(2 (C_crit + U(r) + 1/2 |w x (r - r_C)|^2));
@@ -178,7 +179,8 @@ amigo_status amigo_planner_params_validate(const amigo_planner_params *p);
 typedef struct amigo_planner amigo_planner;
 
 /**
- * Create a planner (allocates; computes C_crit with the exact field, see the file comment).
+ * Create a planner (allocates; with jacobi_guard = 1 computes C_crit with the exact field, see the file
+ * comment).
  * @param p   validated parameters (copied)
  * @param g   exact gravity of the mesh (density set for the body's GM)
  * @param b   surface tree of the same mesh
@@ -191,13 +193,14 @@ amigo_status amigo_planner_create(const amigo_planner_params *p, const amigo_pol
 /** Release (NULL-safe). */
 void amigo_planner_destroy(amigo_planner *pl);
 
-/** @return [m^2/s^2] C_crit, the Jacobi value of the lowest saddle (NAN for NULL). */
+/** @return [m^2/s^2] C_crit, the Jacobi value of the lowest saddle (NAN for NULL or when the planner
+ *  was created with jacobi_guard = 0). */
 double amigo_planner_jacobi_crit(const amigo_planner *pl);
 
 /**
  * Local Jacobi escape speed v_esc_J(r) = sqrt(2 (C_crit + U + 1/2 |w x (r - r_C)|^2)) (0 when negative).
  * @param r_PO_A_m [m] point, A; @param v_mps out [m/s]
- * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_STATE (created with jacobi_guard = 0)
  */
 amigo_status amigo_planner_escape_speed(const amigo_planner *pl, const double r_PO_A_m[3], double *v_mps);
 

@@ -593,7 +593,8 @@ amigo_status amigo_planner_create(const amigo_planner_params *p, const amigo_pol
     o.altitude_ctx = b;
     if (st == AMIGO_OK) st = amigo_orbit_prop_create(&pl->op_ec, &o, &pl->prop_c);
     if (st == AMIGO_OK) st = amigo_orbit_prop_create(&pl->op_eb, &o, &pl->prop_b);
-    if (st == AMIGO_OK) st = compute_jcrit(pl);
+    pl->jcrit = NAN;
+    if (st == AMIGO_OK && p->jacobi_guard) st = compute_jcrit(pl); /* ~240 exact evaluations: only when used */
     if (st != AMIGO_OK) {
         amigo_planner_destroy(pl);
         return st == AMIGO_ERR_NOMEM ? st : (st == AMIGO_ERR_PARAM ? st : AMIGO_ERR_INTEGRATOR);
@@ -631,6 +632,7 @@ amigo_status amigo_planner_escape_speed(const amigo_planner *pl, const double r_
 {
     if (pl == NULL || r_PO_A_m == NULL || v_mps == NULL) return AMIGO_ERR_NULL;
     if (!amigo_v3_isfinite(r_PO_A_m)) return AMIGO_ERR_NONFINITE;
+    if (isnan(pl->jcrit)) return AMIGO_ERR_STATE;
     return esc_speed(pl, r_PO_A_m, v_mps, NULL);
 }
 

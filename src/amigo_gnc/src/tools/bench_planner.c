@@ -18,6 +18,13 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static double cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static void leg_line(const amigo_planner_hop *h)
 {
     double d[3];
@@ -83,7 +90,7 @@ int main(int argc, char **argv)
         memcpy(a, hop6, sizeof a);
         memcpy(c, hop6 + 3, sizeof c);
     }
-    double best = INFINITY, sum = 0.0;
+    double best = INFINITY, sum = 0.0, c0 = cpu_s();
     amigo_planner_hop h;
     for (int r = 0; r < reps; ++r) {
         t0 = now_s();
@@ -96,7 +103,8 @@ int main(int argc, char **argv)
         best = fmin(best, dt);
         sum += dt;
     }
-    printf("single hop (least-propellant tof), %d runs: best %.3f s, mean %.3f s\n", reps, best, sum / reps);
+    printf("single hop (least-propellant tof), %d runs: wall best %.3f s, mean %.3f s; CPU mean %.3f s\n", reps, best,
+           sum / reps, (cpu_s() - c0) / reps);
     leg_line(&h);
     /* 3-waypoint route (Figure 9 has two; here three), legs <= 150 m */
     double pts[15] = {-60.0, 0.0, 200.0, -20.0, -10.0, 200.0, 20.0, 0.0, 200.0, 60.0, 5.0, 200.0, 100.0, 0.0, 200.0};
@@ -109,6 +117,7 @@ int main(int argc, char **argv)
     int failed = -1;
     best = INFINITY;
     sum = 0.0;
+    c0 = cpu_s();
     for (int r = 0; r < reps; ++r) {
         t0 = now_s();
         st = amigo_planner_route(pl, 5, pts, 0.0, NULL, 32, legs, &nl, &failed);
@@ -120,7 +129,8 @@ int main(int argc, char **argv)
         best = fmin(best, dt);
         sum += dt;
     }
-    printf("3-waypoint route (%zu hops), %d runs: best %.3f s, mean %.3f s\n", nl, reps, best, sum / reps);
+    printf("3-waypoint route (%zu hops), %d runs: wall best %.3f s, mean %.3f s; CPU mean %.3f s\n", nl, reps, best,
+           sum / reps, (cpu_s() - c0) / reps);
     for (size_t k = 0; k < nl; ++k) leg_line(&legs[k]);
     amigo_planner_destroy(pl);
     amigo_bvh_destroy(bvh);

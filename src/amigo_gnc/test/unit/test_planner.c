@@ -294,11 +294,21 @@ START_TEST(escape_guard_refuses)
     ck_assert_int_eq(amigo_planner_hop_plan(w.pl, e0, e1, 1500.0, &h), AMIGO_ERR_ESCAPE);
     ck_assert_int_eq(amigo_planner_hop_plan(w.pl, e0, e2, 1500.0, &h), AMIGO_OK);
     ck_assert(h.escape_ratio < 0.5);
-    /* Jacobi guard on Bennu: the surface is already above C_crit at mid latitudes */
+    /* Jacobi guard on Bennu: the surface is already above C_crit at mid latitudes (no C_crit without it) */
     double ve = -1.0, m[3];
     radial(&w, 45.0, 0.0, m);
-    ck_assert_int_eq(amigo_planner_escape_speed(w.pl, m, &ve), AMIGO_OK);
-    ck_assert(ve == 0.0);
+    ck_assert_int_eq(amigo_planner_escape_speed(w.pl, m, &ve), AMIGO_ERR_STATE);
+    ck_assert(isnan(amigo_planner_jacobi_crit(w.pl)));
+    {
+        amigo_planner_params pj = w.pp;
+        pj.jacobi_guard = 1;
+        amigo_planner *pk = NULL;
+        ck_assert_int_eq(amigo_planner_create(&pj, w.g, w.b, &pk), AMIGO_OK);
+        ck_assert_int_eq(amigo_planner_escape_speed(pk, m, &ve), AMIGO_OK);
+        ck_assert(ve == 0.0);
+        ck_assert_int_eq(amigo_planner_hop_plan(pk, e0, e2, 1500.0, &h), AMIGO_ERR_ESCAPE);
+        amigo_planner_destroy(pk);
+    }
     world_free(&w);
 }
 END_TEST
@@ -385,7 +395,9 @@ START_TEST(jacobi_crit_of_cube_matches_point_mass)
     amigo_status st = amigo_shape_from_arrays(8, v, 12, f, 1, &w.s, NULL);
     ck_assert(st == AMIGO_OK || st == AMIGO_INFO_FLIPPED);
     double gm = AMIGO_G_SI * 2000.0 * 1e6, req = 300.0, wr = sqrt(gm / (req * req * req));
-    world_make(&w, &w.s, 2000.0, 2.0 * AMIGO_PI / wr, NULL);
+    amigo_planner_params pj = amigo_planner_params_default();
+    pj.jacobi_guard = 1;
+    world_make(&w, &w.s, 2000.0, 2.0 * AMIGO_PI / wr, &pj);
     double ref = -1.5 * gm / req, got = amigo_planner_jacobi_crit(w.pl);
     ck_assert_msg(fabs(got - ref) <= 1e-3 * fabs(ref), "C_crit %.9g, point mass %.9g", got, ref);
     world_free(&w);
@@ -547,7 +559,7 @@ START_TEST(params_and_negative_statuses)
     ck_assert_ptr_null(pl);
     amigo_planner_destroy(NULL);
     ck_assert(isnan(amigo_planner_jacobi_crit(NULL)));
-    ck_assert(amigo_planner_jacobi_crit(w.pl) < 0.0);
+    ck_assert(isnan(amigo_planner_jacobi_crit(w.pl)));
 
     double a[3], c[3], nan3[3] = {NAN, 0.0, 0.0}, v;
     top(&w, -8.0, 0.0, a);
