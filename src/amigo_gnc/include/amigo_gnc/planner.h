@@ -16,7 +16,7 @@
  * equations dPhi/dt = A Phi, A = [[0, I], [H + |w|^2 I - w w^T, -2 [w x]]] with the exact gravity
  * gradient H of the polyhedron (no finite differences). Steps are limited to max_step_frac |v0|.
  *
- * ## Finite burn (amigo_planner_hop) — what is flown
+ * ## Finite burn (amigo_planner_hop_plan) — what is flown
  * The robot starts AT REST in A on the surface at r0. All 8 nozzles fire at full thrust
  * thrust_N (= 8 x 30 uN) along body +z. The attitude controller aligns body +z with the burn
  * direction u BEFORE the burn (not modelled: the robot sits on the surface meanwhile) and holds it
@@ -30,15 +30,18 @@
  *   dr_f/du = Phi_c S_u (rows r),  dr_f/dburn_s = Phi_c f_burn(x_b) (rows r),
  *   dr_f/dw = dr_f/du (I - u u^T) / burn_s + dr_f/dburn_s u^T,
  * where S_u (6x3) integrates the burn-arc sensitivity equations S' = A S + [0; |a_T| I] with the same
- * exact A, and Phi_c is the coast STM. The initial guess is the impulsive solution for the
- * impulsive tof: u = v0/|v0|, burn_s = |v0| m / thrust_N, t_c = tof - burn_s / 2.
+ * exact A, and Phi_c is the coast STM (both carried as 4 sensitivity columns through one integration
+ * per arc; the burn arc is integrated in normalised time tau = t / burn_s so that d/dburn_s is a column
+ * too). The initial guess is the impulsive solution (on the static surrogate below) for the impulsive
+ * tof: u = v0/|v0|, burn_s = |v0| m / thrust_N, t_c = tof - burn_s / 2.
  *
  * ## Gravity model inside the Newton iterations (fast mode, `fast = 1`, default)
  * One exact polyhedron evaluation of the 49152-face Itokawa model costs ~3 ms, a propagation with
  * the STM ~200 of them: Newton directly on the exact field takes seconds. In fast mode the shooting
  * runs on the exact field LINEARISED ABOUT A REFERENCE PATH ("tube"):
  *   g(r, t) = g_pm(r) + dg(t) + dH(t) (r - r_ref(t)),  H(r, t) = H_pm(r) + dH(t),
- * g_pm/H_pm a point mass GM at C, dg = g_exact - g_pm and dH = H_exact - H_pm sampled by a batched
+ * g_pm/H_pm a point mass GM at C softened (Plummer, length 0.3 x the volume-equivalent radius, so
+ * that trial paths crossing the body stay finite), dg = g_exact - g_pm and dH = H_exact - H_pm sampled by a batched
  * exact evaluation (amigo_polygrav_eval_batch) at nodes along the reference path (Chebyshev-clustered
  * in time on the burn and on the coast), dg interpolated in time by cubic Hermite (derivative
  * dH v_ref), dH and r_ref piecewise (linear / cubic Hermite). After each Newton solve the nodes are
@@ -48,7 +51,9 @@
  * from the initial guess (slow, robust). The first pass runs on a static surrogate (below). At the
  * fixed point the model equals the exact field (and its exact gradient) along the flown path. The
  * plan is then CHECKED with the exact field (verify = 1): the burn arc and the coast arc are
- * re-propagated by amigo_orbit_propagate (the propagator `./amigo propagate --stop-on-impact` runs)
+ * re-propagated by amigo_dynamics' orbit propagator (amigo_orbit_prop_*, exact field, rtol/atol, impact
+ * root on the signed distance: the code `./amigo propagate --stop-on-impact` runs), advanced in steps
+ * of terrain_sample_s for the terrain test,
  * and the landing point, error and terrain clearance reported come from that exact propagation; when
  * its landing error exceeds land_tol_m, a Newton correction with the tube Jacobian is applied and the
  * plan re-checked (at most max_polish times). fast = 0 runs Newton on the exact field directly.
@@ -298,7 +303,10 @@ amigo_status amigo_planner_dv_trade(amigo_planner *pl, const double r0_PO_A_m[3]
  * @param legs         out: the hops in order
  * @param n_legs       out: number of hops
  * @param failed_leg   out (may be NULL): index of the hop that failed (when the status is < 0), else -1
- * @return as amigo_planner_hop_plan(), plus AMIGO_ERR_CAPACITY (more hops than max_legs)
+ * On a planning failure legs[0 .. failed_leg-1] hold the hops planned before it (n_legs untouched).
+ * @return as amigo_planner_hop_plan(), plus AMIGO_ERR_CAPACITY (more hops than max_legs; checked
+ *         before planning), AMIGO_ERR_RANGE (n_points < 2, tof < 0, consecutive points projecting onto
+ *         the same surface point)
  */
 amigo_status amigo_planner_route(amigo_planner *pl, size_t n_points, const double *points_A_m, double tof_s,
                                  double *projected_A_m, size_t max_legs, amigo_planner_hop *legs, size_t *n_legs,
