@@ -46,6 +46,8 @@ static void usage(FILE *f)
             "  --jacobi-guard      also refuse speeds above F x the local Jacobi escape speed (planner.h)\n"
             "  --trade N           add to each leg \"trade\": N points of the impulsive Delta-v against tof\n"
             "                      [{\"tof_s\",\"dv_mps\",\"status\"}] (status 0 = feasible; dv null = no solution)\n"
+            "  --path N            add to each leg \"path_m\": N predicted positions [[x,y,z],...] from launch to\n"
+            "                      landing, evenly spaced in time (burn then coast; e.g. to plot Figure 9)\n"
             "  --exact             Newton on the exact field (slow) instead of the tube model\n"
             "  --no-verify         skip the exact re-propagation check (landing from the model)\n"
             "  --data-dir DIR      data directory for named bodies (default %s)\n"
@@ -114,7 +116,7 @@ static const char *why(amigo_status st)
 int main(int argc, char **argv)
 {
     const char *shape = NULL, *units = NULL, *data_dir = NULL;
-    int zero_based = 0, have_from = 0, have_to = 0, n_via = 0, n_trade = 0;
+    int zero_based = 0, have_from = 0, have_to = 0, n_via = 0, n_trade = 0, n_path = 0;
     double gm = NAN, period_h = NAN, tof = 0.0, from[3], to[3], via[MAX_POINTS][3];
     amigo_planner_params pp = amigo_planner_params_default();
     for (int i = 1; i < argc; ++i) {
@@ -144,7 +146,10 @@ int main(int argc, char **argv)
             if (strcmp(a, "--gm") == 0) gm = x;
             else if (strcmp(a, "--period-h") == 0) period_h = x;
             else if (strcmp(a, "--tof") == 0) tof = x;
-            else if (strcmp(a, "--trade") == 0) {
+            else if (strcmp(a, "--path") == 0) {
+                if (!(x >= 2.0 && x <= 100000.0) || x != floor(x)) return bad("--path needs an integer in [2, 100000]", v);
+                n_path = (int)x;
+            } else if (strcmp(a, "--trade") == 0) {
                 if (!(x >= 2.0 && x <= 1000.0) || x != floor(x)) return bad("--trade needs an integer in [2, 1000]", v);
                 n_trade = (int)x;
             }
@@ -263,6 +268,16 @@ int main(int argc, char **argv)
                 printf(",\"status\":%d}", (int)tp[j].status);
             }
             printf("]");
+        }
+        if (n_path > 0) {
+            double *tp = malloc((size_t)n_path * sizeof(double)), *rp = malloc(3 * (size_t)n_path * sizeof(double));
+            st = (tp && rp) ? amigo_planner_hop_path(pl, h, (size_t)n_path, tp, rp) : AMIGO_ERR_NOMEM;
+            printf(",\"path_m\":[");
+            for (int j = 0; st == AMIGO_OK && j < n_path; ++j)
+                printf("%s[%.6f,%.6f,%.6f]", j ? "," : "", rp[3 * j], rp[3 * j + 1], rp[3 * j + 2]);
+            printf("]");
+            free(tp);
+            free(rp);
         }
         printf("}");
         tdv += h->dv_mps;
