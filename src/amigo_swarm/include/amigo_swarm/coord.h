@@ -59,6 +59,26 @@ typedef amigo_status (*amigo_coord_cost_fn)(void *user, size_t robot, const doub
 amigo_status amigo_coord_euclidean_cost(void *user, size_t robot, const double from_A_m[3], const double to_A_m[3],
                                         double *cost);
 
+/** Context of amigo_coord_hop_cost(): the GNC hop planner (amigo_gnc/planner.h) and the cost wanted. */
+typedef struct amigo_coord_hop_cost_ctx {
+    struct amigo_planner *planner; /**< the hop planner (not owned) */
+    int use_propellant;            /**< [-] 1: cost = propellant [kg]; 0: cost = delta-v [m/s] */
+    double max_hop_m;              /**< [m] pairs farther apart than this are unreachable without planning (> 0) */
+    unsigned long n_planned;       /**< [-] hops planned so far (statistics) */
+    unsigned long n_unreachable;   /**< [-] pairs found unreachable */
+} amigo_coord_hop_cost_ctx;
+
+/**
+ * amigo_coord_cost_fn on the hop planner (@p user = amigo_coord_hop_cost_ctx *): the finite-burn hop
+ * of amigo_planner_hop_plan() (least-propellant time of flight), its delta-v or propellant. Pairs the
+ * planner cannot fly (AMIGO_ERR_UNREACHABLE, _ESCAPE, _TERRAIN, _CONVERGENCE) or farther than
+ * max_hop_m cost +INFINITY; coincident points cost 0.
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_PARAM (max_hop_m), or the
+ *         planner's other negative status (e.g. AMIGO_ERR_INTEGRATOR).
+ */
+amigo_status amigo_coord_hop_cost(void *user, size_t robot, const double from_A_m[3], const double to_A_m[3],
+                                  double *cost);
+
 /** A swarm plan: routes, landing slots, costs. */
 typedef struct amigo_coord_plan {
     size_t n_robots;                                         /**< robots in the plan */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "amigo_dynamics/vec.h"
+#include "amigo_gnc/planner.h"
 
 amigo_coord_params amigo_coord_params_default(void)
 {
@@ -32,6 +33,33 @@ amigo_status amigo_coord_euclidean_cost(void *user, size_t robot, const double f
     double d[3];
     amigo_v3_sub(d, to_A_m, from_A_m);
     *cost = amigo_v3_norm(d);
+    return AMIGO_OK;
+}
+
+amigo_status amigo_coord_hop_cost(void *user, size_t robot, const double from_A_m[3], const double to_A_m[3],
+                                  double *cost)
+{
+    (void)robot;
+    amigo_coord_hop_cost_ctx *c = (amigo_coord_hop_cost_ctx *)user;
+    if (c == NULL || c->planner == NULL || from_A_m == NULL || to_A_m == NULL || cost == NULL) return AMIGO_ERR_NULL;
+    if (!amigo_v3_isfinite(from_A_m) || !amigo_v3_isfinite(to_A_m)) return AMIGO_ERR_NONFINITE;
+    if (!(c->max_hop_m > 0.0)) return AMIGO_ERR_PARAM;
+    double d[3];
+    amigo_v3_sub(d, to_A_m, from_A_m);
+    double dist = amigo_v3_norm(d);
+    if (dist == 0.0) { *cost = 0.0; return AMIGO_OK; }
+    if (dist > c->max_hop_m) { c->n_unreachable++; *cost = INFINITY; return AMIGO_OK; }
+    amigo_planner_hop h;
+    amigo_status st = amigo_planner_hop_plan(c->planner, from_A_m, to_A_m, 0.0, &h);
+    c->n_planned++;
+    if (st == AMIGO_ERR_UNREACHABLE || st == AMIGO_ERR_ESCAPE || st == AMIGO_ERR_TERRAIN || st == AMIGO_ERR_CONVERGENCE ||
+        st == AMIGO_ERR_RANGE) {
+        c->n_unreachable++;
+        *cost = INFINITY;
+        return AMIGO_OK;
+    }
+    if (st < 0) return st;
+    *cost = c->use_propellant ? h.propellant_kg : h.dv_mps;
     return AMIGO_OK;
 }
 

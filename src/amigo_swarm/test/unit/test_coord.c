@@ -8,7 +8,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/bodies.h"
+#include "amigo_dynamics/bvh.h"
+#include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
+#include "amigo_gnc/planner.h"
 #include "amigo_swarm/coord.h"
 #include "amigo_swarm/swarm_rng.h"
 
@@ -332,6 +337,71 @@ START_TEST(errors)
 }
 END_TEST
 
+/* The hop-cost adapter on the coarse Itokawa mesh: a ~25 m hop costs what amigo_planner_hop_plan()
+ * reports (same call, bit-identical), coincident points cost 0, pairs beyond max_hop_m are +INFINITY
+ * without planning, and a plan over such costs assigns only the reachable site. */
+START_TEST(hop_cost_adapter)
+{
+    const amigo_body_info *bi = amigo_body_find("itokawa_1622");
+    ck_assert_ptr_nonnull(bi);
+    amigo_shape sh;
+    ck_assert_int_eq(amigo_body_load_shape(bi, NULL, &sh, NULL), AMIGO_OK);
+    double rho;
+    ck_assert_int_eq(amigo_polygrav_density_for_gm(&sh, bi->gm_m3s2, &rho), AMIGO_OK);
+    amigo_polygrav *g = NULL;
+    amigo_bvh *b = NULL;
+    amigo_planner *pl = NULL;
+    ck_assert_int_eq(amigo_polygrav_create(&sh, rho, &g), AMIGO_OK);
+    ck_assert_int_eq(amigo_bvh_create(&sh, &b), AMIGO_OK);
+    amigo_planner_params pp = amigo_planner_params_default();
+    pp.period_s = bi->period_s;
+    ck_assert_int_eq(amigo_planner_create(&pp, g, b, &pl), AMIGO_OK);
+    /* two surface points ~25 m apart on the +x end */
+    double far1[3] = {1000, 0, 0}, far2[3] = {1000, 25, 0}, pts[9];
+    amigo_surface_point sp;
+    ck_assert_int_eq(amigo_surface_closest(b, far1, &sp), AMIGO_OK);
+    amigo_v3_copy(&pts[0], sp.p_PO_A_m);
+    ck_assert_int_eq(amigo_surface_closest(b, far2, &sp), AMIGO_OK);
+    amigo_v3_copy(&pts[3], sp.p_PO_A_m);
+    double far3[3] = {-1000, 0, 0};
+    ck_assert_int_eq(amigo_surface_closest(b, far3, &sp), AMIGO_OK);
+    amigo_v3_copy(&pts[6], sp.p_PO_A_m); /* the other end of the body: > 300 m away */
+    amigo_coord_hop_cost_ctx ctx = {pl, 0, 150.0, 0, 0};
+    double c = -1;
+    ck_assert_int_eq(amigo_coord_hop_cost(&ctx, 0, &pts[0], &pts[3], &c), AMIGO_OK);
+    amigo_planner_hop h;
+    ck_assert_int_eq(amigo_planner_hop_plan(pl, &pts[0], &pts[3], 0.0, &h), AMIGO_OK);
+    ck_assert(c == h.dv_mps);
+    ck_assert(c > 0.0 && c < 1.0); /* a 25 m hop at Itokawa: cm/s */
+    ck_assert_int_eq(amigo_coord_hop_cost(&ctx, 0, &pts[0], &pts[0], &c), AMIGO_OK);
+    ck_assert(c == 0.0);
+    unsigned long planned = ctx.n_planned;
+    ck_assert_int_eq(amigo_coord_hop_cost(&ctx, 0, &pts[0], &pts[6], &c), AMIGO_OK);
+    ck_assert(c == INFINITY);
+    ck_assert_uint_eq(ctx.n_planned, planned); /* not planned */
+    /* plan: robot at pts[0], sites pts[3] (reachable) and pts[6] (not) */
+    static amigo_coord_plan P;
+    amigo_coord_params cp = amigo_coord_params_default();
+    ck_assert_int_eq(amigo_coord_plan_routes(&cp, 1, &pts[0], NULL, 2, &pts[3], NULL, amigo_coord_hop_cost, &ctx, &W, &P),
+                     AMIGO_OK);
+    ck_assert_uint_eq(P.route_len[0], 1);
+    ck_assert_int_eq(P.route[0][0], 0);
+    ck_assert_uint_eq(P.n_unassigned, 1);
+    ck_assert_int_eq(P.unassigned[0], 1);
+    ck_assert(P.total_cost == h.dv_mps);
+    /* errors */
+    ck_assert_int_eq(amigo_coord_hop_cost(NULL, 0, &pts[0], &pts[3], &c), AMIGO_ERR_NULL);
+    double bad[3] = {NAN, 0, 0};
+    ck_assert_int_eq(amigo_coord_hop_cost(&ctx, 0, bad, &pts[3], &c), AMIGO_ERR_NONFINITE);
+    ctx.max_hop_m = 0.0;
+    ck_assert_int_eq(amigo_coord_hop_cost(&ctx, 0, &pts[0], &pts[3], &c), AMIGO_ERR_PARAM);
+    amigo_planner_destroy(pl);
+    amigo_bvh_destroy(b);
+    amigo_polygrav_destroy(g);
+    amigo_shape_free(&sh);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("coord");
@@ -343,6 +413,7 @@ int main(void)
     tcase_add_test(tc, unreachable_and_capacity);
     tcase_add_test(tc, replan_after_failure);
     tcase_add_test(tc, errors);
+    tcase_add_test(tc, hop_cost_adapter);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
