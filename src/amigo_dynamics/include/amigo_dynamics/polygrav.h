@@ -28,8 +28,11 @@
  * vectorised kernels with their own 1-2 ulp log/atan2 (one division each): a 4-point kernel (one point
  * per SIMD lane; amigo_polygrav_eval_batch) and a 1-point kernel (four faces/edges per lane group;
  * amigo_polygrav_eval). Both agree with the reference to ~1e-13 relative (tested at 1e-12).
- * On the 49152-face Itokawa Q64 model (AMD EPYC, 2 cores): ~9.6 ns per face and point on one core for
- * U + g + H, ~4.9 ns with both cores; the scalar reference takes ~80-90 ns.
+ * Measured with `amigo_gravity --shape itokawa --bench` (49152-face Itokawa Q64, 1000 points near the
+ * body, AMD EPYC with AVX2/FMA, no AVX-512, 2 cores): 9.6 ns per face and point on one core for U + g + H
+ * (9.8-10.3 ns of thread CPU time on a loaded machine), 4.9 ns with both cores (speed-up 1.98); the
+ * scalar reference takes 92 ns. The esa/polyhedral-gravity-model peer is quoted at ~400 ns (issue 3):
+ * ~40x slower than this kernel on one core.
  * See amigo_polygrav_kernel_name() for the kernel in use.
  */
 #ifndef AMIGO_DYNAMICS_POLYGRAV_H
