@@ -30,6 +30,12 @@
  * - Gravity. Polyhedral gravity (polygrav.h) of the scenario's gravity mesh, linearised with its exact
  *   gradient H about the last evaluation point and re-evaluated whenever the robot moved more than
  *   gravity_refresh_m from it (0 = exact at every right-hand side).
+ * - Landing. The coast target attitude is the site's surface frame tilted toward the predicted arrival
+ *   velocity (body +z along -v, at most max_land_tilt = 25 deg from the normal, inside the cube's
+ *   static tip angle atan(5 cm / 8.8 cm) = 30 deg), and a terminal braking burn (all nozzles, thrust
+ *   3x the weight) cancels most of the arrival velocity before touchdown: at the 1e-4 m/s^2 gravity
+ *   of these bodies a horizontal speed above a few mm/s tips the robot over its cube edge. After the
+ *   first touchdown the chip stays quiet (its thrust, up to 60 uN, is close to the weight).
  * - Sleeping (Box2D style): a robot at rest in SCIENCE or DONE is not integrated (its state is an
  *   equilibrium in asteroid_fixed); it wakes when a burn is commanded.
  *
@@ -171,6 +177,7 @@ typedef struct amigo_mission_burn_plan {
     double dv_A_mps[3];     /**< [m/s] burn vector a_T burn_s burn_dir */
     double tof_s;           /**< [s] coast time after the burn */
     double landing_A_m[3];  /**< [m] predicted CoM position at burn_s + tof_s */
+    double landing_v_A_mps[3]; /**< [m/s] predicted velocity relative to A there */
     double miss_m;          /**< [m] |landing - aim| of the last propagation */
     double speed_ratio;     /**< [-] burn-end speed / sqrt(2 U) at the start */
     int iterations;         /**< [-] Newton iterations */

@@ -102,8 +102,8 @@ typedef struct amigo_scenario_params {
     /* mission */
     double dwell_s;           /**< [s] science dwell at each site, >= 0 (default 600) */
     double popup_apex_s;      /**< [s] time from lift-off to the apex of the pop-up in which the robot turns
-                                   to its launch attitude (mission.h), > 0 (default 400) */
-    double tof_factor;        /**< [-] coast time = tof_factor sqrt(2 D / g), > 0.5 (default 1.4) */
+                                   to its launch attitude (mission.h), > 0 (default 300) */
+    double tof_factor;        /**< [-] coast time = tof_factor sqrt(2 D / g), > 0.5 (default 2.0) */
     double cone_rad;          /**< [rad] launch direction within this of the local normal, in (0, pi/2) (default 0.7) */
     double max_hop_m;         /**< [m] longer legs are split into hops, > 0 (default 80) */
     double escape_fraction;   /**< [-] launch speed at most this fraction of the local escape speed, (0, 1] (default 0.7) */

@@ -297,6 +297,7 @@ static amigo_status plan_burn_impl(const amigo_mission_world *w, amigo_ode *ode,
                                    double tol_m, int max_iter, amigo_mission_burn_plan *out)
 {
     c->a_T = a_T;
+    c->gc.valid = 0; /* every plan starts from a fresh linearisation: results independent of history */
     /* initial guess: constant effective gravity at r0 */
     double geff[3], U;
     amigo_status st = g_eff_at(w, r0, geff, &U);
@@ -335,6 +336,7 @@ static amigo_status plan_burn_impl(const amigo_mission_world *w, amigo_ode *ode,
     amigo_v3_copy(out->dv_A_mps, wv);
     out->tof_s = tof;
     amigo_v3_copy(out->landing_A_m, y);
+    amigo_v3_copy(out->landing_v_A_mps, y + 3);
     out->miss_m = mn;
     double vend[3];
     amigo_v3_add(vend, v0, wv);
@@ -415,7 +417,9 @@ typedef struct mrobot {
     int liftoff_active, liftoffs;
     double liftoff_t0, liftoff_end_t, liftoff_dur, n_launch[3], q_AS_launch[4], t_replan;
     /* sensing */
-    int in_contact, touched;
+    int in_contact, touched, braking, contact_seen;
+    double v_n;
+    int land_stage, brake_events;
     double altitude_m, att_err, speed, rate, tilt, n_ground[3];
     double u_cmd[3];
     int sleeping;
@@ -463,6 +467,7 @@ static int robot_rhs(double t, const double *y, double *ydot, void *user)
     (void)t;
     mrobot *r = (mrobot *)user;
     amigo_status st = amigo_robot_deriv(&r->p, &r->rw, &r->u, y, ydot, NULL);
+    if (st == AMIGO_INFO_CONTACT) r->contact_seen = 1;
     return st < 0 ? -1 : 0;
 }
 
@@ -672,6 +677,7 @@ static void replan_orient(amigo_mission *m, mrobot *r)
     double tau = 10.0 + r->att_err / 2e-3;
     double y[AMIGO_ORBIT_N_STM], zero[3] = { 0, 0, 0 };
     m->plan.a_T = m->a_T;
+    m->plan.gc.valid = 0;
     if (plan_fly(&m->plan, m->plan_ode, 10.0, r->y + AMIGO_ROBOT_Y_R, r->y + AMIGO_ROBOT_Y_V, zero, tau, y) < 0) return;
     amigo_mission_burn_plan bp;
     amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, y, y + 3, r->aim, m->a_T, r->tof_nom, 10.0, 0.25, 8, &bp);
@@ -681,6 +687,23 @@ static void replan_orient(amigo_mission *m, mrobot *r)
     /* hysteresis: move the target only when it changed by more than 0.5 deg */
     if (att_error(qn, r->q_launch) > 0.0087) memcpy(r->q_launch, qn, sizeof qn);
     amigo_v3_copy(r->burn_dir, bp.burn_dir_A);
+}
+
+/* q_AT: the surface frame q_AS (normal n) tilted toward -v by at most lim [rad] */
+static void tilted_frame(const double q_AS[4], const double n[3], const double v[3], double lim, double q_AT[4])
+{
+    double d[3];
+    amigo_v3_scale(d, -1.0, v);
+    if (!(amigo_v3_normalize(d) > 1e-4) || amigo_v3_dot(d, n) <= 0) { memcpy(q_AT, q_AS, 4 * sizeof(double)); return; }
+    double ang = acos(fmax(-1.0, fmin(1.0, amigo_v3_dot(d, n))));
+    if (ang > lim) {
+        double ax[3], t[3];
+        amigo_v3_cross(ax, n, d);
+        amigo_v3_normalize(ax);
+        amigo_v3_cross(t, ax, n);
+        for (int k = 0; k < 3; ++k) d[k] = cos(lim) * n[k] + sin(lim) * t[k];
+    }
+    launch_attitude(q_AS, n, d, q_AT);
 }
 
 /* at BURN entry: re-target from the actual state; the burn is flown along the actual body +z */
@@ -698,12 +721,48 @@ static void start_burn(amigo_mission *m, mrobot *r)
         r->burn_s = 0.0;
         return;
     }
+    /* landing attitude (stage 0): site frame tilted toward -v_arrival (<= 25 deg) */
+    {
+        double q_AS[4];
+        amigo_surface_point sp;
+        if (amigo_surface_frame(m->w->bvh, r->leg_target, q_AS, &sp) >= 0)
+            tilted_frame(q_AS, sp.n_A, bp.landing_v_A_mps, 25.0 * AMIGO_PI / 180.0, r->q_site);
+    }
     double along = amigo_v3_dot(bp.dv_A_mps, zA);
     r->burn_s = fmax(0.0, along) / m->a_T;
     double off = acos(fmax(-1.0, fmin(1.0, amigo_v3_dot(bp.burn_dir_A, zA))));
     emit(m, r->index, "hop %zu launched: burn %.1f s (dv %.4f m/s), body z %.2f deg off the re-targeted direction, "
          "altitude %.2f m, coast %.0f s", r->st.hops, r->burn_s, amigo_v3_norm(bp.dv_A_mps), off * 180.0 / AMIGO_PI,
          r->altitude_m, bp.tof_s);
+}
+
+/* Landing in two braking stages (documented choice, see mission.h). Stage 0: the attitude is the site
+ * frame tilted toward -v (the arrival direction); all nozzles fire when the robot is within the braking
+ * distance of a hover height above the ground, until its speed is below 3 mm/s (this cancels the
+ * horizontal velocity too). Stage 1: the target becomes the upright local surface frame; the robot falls
+ * while it turns, then brakes again along the normal to touch down at ~6 mm/s on its four corners. */
+#define AMIGO_MISSION_HOVER_M 6.0
+static int brake_now(const amigo_mission *m, mrobot *r)
+{
+    const int stage1 = r->land_stage == 1;
+    const double v_td = stage1 ? 0.001 : 0.003, h_stop = stage1 ? 0.0 : AMIGO_MISSION_HOVER_M;
+    double zB[3] = { 0, 0, 1 }, zA[3];
+    amigo_q_rotate(zA, r->y + AMIGO_ROBOT_Y_Q, zB);
+    const double *n = r->n_ground;
+    r->v_n = amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, n);
+    double cosz = amigo_v3_dot(zA, n);
+    if (cosz < (stage1 && r->altitude_m < 1.5 ? 0.94 : 0.866)) return 0;
+    /* stage 0 runs while the velocity still has a component against the thrust (it only removes that) */
+    if (!stage1 && r->braking) return amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, zA) < -v_td && r->speed > v_td;
+    if (!(r->v_n < -v_td)) return 0;
+    double geff[3];
+    if (g_eff_at(m->w, r->y + AMIGO_ROBOT_Y_R, geff, NULL) < 0) return 0;
+    double g_n = -amigo_v3_dot(geff, n);
+    double a_net = m->a_T * cosz - g_n;
+    if (!(a_net > 1e-6)) return 0;
+    double h = r->altitude_m - m->h_rest - h_stop;
+    double d_brake = (r->v_n * r->v_n - v_td * v_td) / (2.0 * a_net);
+    return h <= d_brake + 0.05 + fabs(r->v_n) * m->sc.params.dt_s;
 }
 
 /* the landing is final: landing error, site bookkeeping */
@@ -761,7 +820,8 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
     if (r->sq.id == AMIGO_SEQ_ORIENT && r->liftoff_active) in.att_error_rad = AMIGO_PI;
     in.rate_radps = r->rate;
     in.burn_done = r->sq.id == AMIGO_SEQ_BURN && (t - r->burn_t0) >= r->burn_s - 1e-9;
-    in.in_contact = r->in_contact;
+    in.in_contact = r->in_contact || r->contact_seen;
+    r->contact_seen = 0;
     in.speed_mps = r->speed;
     in.tilt_rad = r->tilt;
     in.propellant_kg = r->as.propellant_kg;
@@ -776,16 +836,22 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         switch (e->to) {
         case AMIGO_SEQ_PLAN: r->plan_ready = r->plan_failed = 0; break;
         case AMIGO_SEQ_ORIENT:
+            r->touched = 0;
+            r->land_stage = 0;
             r->t_replan = -INFINITY;
             r->liftoff_active = 1;
             r->liftoff_t0 = t;
             r->liftoffs = 0;
             amigo_asmc_reset(&r->cp, &r->cs);
             break;
-        case AMIGO_SEQ_BURN: start_burn(m, r); r->touched = 0; break;
-        case AMIGO_SEQ_TOUCHDOWN: r->touched = 1; break;
+        case AMIGO_SEQ_BURN: start_burn(m, r); r->touched = 0; r->land_stage = 0; r->brake_events = 0; break;
+        case AMIGO_SEQ_TOUCHDOWN:
+            if (!r->touched) emit(m, r->index, "touchdown at %.4f m/s, %.1f deg from the local normal", r->speed, r->tilt * 180.0 / AMIGO_PI);
+            r->touched = 1;
+            break;
         case AMIGO_SEQ_COAST: amigo_asmc_reset(&r->cp, &r->cs); break;
         case AMIGO_SEQ_UPRIGHT:
+            r->touched = 0;
             r->st.uprighting_events++;
             if (!(r->liftoff_dur > 0)) r->liftoff_dur = 60.0;
             r->liftoff_active = 1;
@@ -837,6 +903,32 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
             }
             if (r->liftoff_active) { cmd.mode = AMIGO_ACTUATORS_MODE_HOP_BURN; break; }
             if (r->so.state == AMIGO_SEQ_ORIENT && !r->in_contact && m->t - r->t_replan >= 30.0) replan_orient(m, r);
+        }
+        if (r->so.state == AMIGO_SEQ_COAST && !r->touched && r->leg_valid && brake_now(m, r)) {
+            cmd.mode = AMIGO_ACTUATORS_MODE_HOP_BURN;
+            if (!r->braking && r->brake_events < 2 * (r->land_stage + 1))
+                emit(m, r->index, "braking stage %d from %.2f m altitude, descending at %.4f m/s, speed %.4f m/s", r->land_stage,
+                     r->altitude_m, -r->v_n, r->speed);
+            if (!r->braking) r->brake_events++;
+            r->braking = 1;
+            break;
+        }
+        if (r->braking && r->so.state == AMIGO_SEQ_COAST) {
+            r->braking = 0;
+            if (r->land_stage == 0) {
+                amigo_surface_point sp;
+                double q_loc[4];
+                if (amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) >= 0) memcpy(r->q_site, q_loc, sizeof q_loc);
+                r->land_stage = 1;
+                amigo_asmc_reset(&r->cp, &r->cs);
+                emit(m, r->index, "hover at %.2f m, speed %.4f m/s: turning upright for the final descent", r->altitude_m, r->speed);
+            }
+        }
+        if (r->so.state == AMIGO_SEQ_COAST && !r->touched && r->land_stage == 1) {
+            amigo_surface_point sp;
+            double q_loc[4];
+            if (amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) >= 0)
+                tilted_frame(q_loc, sp.n_A, r->y + AMIGO_ROBOT_Y_V, (r->altitude_m > 1.5 ? 15.0 : 3.0) * AMIGO_PI / 180.0, r->q_site);
         }
         want_att = 1;
         if (r->so.target == AMIGO_SEQ_TGT_LAUNCH) q_tgt = r->q_launch;

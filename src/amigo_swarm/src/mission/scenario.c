@@ -38,8 +38,8 @@ amigo_scenario_params amigo_scenario_params_default(void)
     p.gravity_refresh_m = 0.25;
     p.t_max_s = 43200.0;
     p.dwell_s = 600.0;
-    p.popup_apex_s = 400.0;
-    p.tof_factor = 1.4;
+    p.popup_apex_s = 300.0;
+    p.tof_factor = 2.0;
     p.cone_rad = 0.7;
     p.max_hop_m = 80.0;
     p.escape_fraction = 0.7;
