@@ -8,6 +8,9 @@ file(GLOB AMIGO_SWARM_CORE_SRC CONFIGURE_DEPENDS "${AMIGO_SWARM_DIR}/src/core/*.
 # MISSION engineer: scenarios + batch mission runner (src/mission), on libyaml (Debian libyaml-dev).
 file(GLOB AMIGO_SWARM_MISSION_SRC CONFIGURE_DEPENDS "${AMIGO_SWARM_DIR}/src/mission/*.c")
 list(APPEND AMIGO_SWARM_CORE_SRC ${AMIGO_SWARM_MISSION_SRC})
+# (ROS engineer) find_package(PkgConfig) again here: its variables are directory-scoped, and under
+# catkin_make this directory is not the one amigo_common.cmake ran in (PKG_CONFIG_VERSION unset there)
+find_package(PkgConfig REQUIRED)
 pkg_check_modules(AMIGO_YAML REQUIRED IMPORTED_TARGET GLOBAL yaml-0.1)
 if(AMIGO_SWARM_CORE_SRC)
   add_library(amigo_swarm_core STATIC ${AMIGO_SWARM_CORE_SRC})
