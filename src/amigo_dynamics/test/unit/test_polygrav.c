@@ -24,6 +24,9 @@
  *    vertices, edge midpoints and face centroids (there U, g only at edges/vertices: H diverges at an
  *    edge and the regularised value depends on how the 1e-14 on-edge test rounds). The kernel's own
  *    log/atan2 against libm: 2 ulp (4.5e-16).
+ *  - Extended precision: on itokawa_1622 at 1.01 to 10 body radii, the scalar reference and both fast
+ *    kernels are within 1e-12 relative of a long-double evaluation of the same sums (measured: <= 2e-13
+ *    at 10 R, ~1e-15 near the body), so the fast kernels' 1e-12 agreement is agreement with the truth.
  *  - On the surface of Itokawa Q64 (vertices, edge midpoints, face centroids): U, g, H finite; U and g
  *    continuous: moving 1e-7 of the body size off the surface changes U by <= 2 |g| d and g by
  *    <= 1e-4 |g| (g is continuous, H only log-divergent at edges, so the change is O(d log d)).
@@ -507,6 +510,78 @@ START_TEST(itokawa_q64_fast_vs_ref_and_surface)
 }
 END_TEST
 
+typedef long double ldbl;
+
+/* the same Werner-Scheeres sums in long double (off-surface points only; white-box on the model) */
+static void eval_ldbl(const amigo_polygrav *g, const double P[3], ldbl out[4])
+{
+    ldbl Ue = 0, ge[3] = { 0, 0, 0 }, Uf = 0, gf[3] = { 0, 0, 0 };
+    for (size_t e = 0; e < g->ne; ++e) {
+        const pg_edge *E = g->edges + e;
+        ldbl r1[3], r2[3];
+        for (int j = 0; j < 3; ++j) {
+            r1[j] = (ldbl)g->v[3 * E->a + j] - P[j];
+            r2[j] = (ldbl)g->v[3 * E->b + j] - P[j];
+        }
+        ldbl R1 = sqrtl(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]), R2 = sqrtl(r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]);
+        ldbl L = logl((R1 + R2 + E->len) / (R1 + R2 - E->len));
+        ldbl Er[3] = { E->E[0] * r1[0] + E->E[1] * r1[1] + E->E[2] * r1[2], E->E[1] * r1[0] + E->E[3] * r1[1] + E->E[4] * r1[2],
+                       E->E[2] * r1[0] + E->E[4] * r1[1] + E->E[5] * r1[2] };
+        Ue += L * (r1[0] * Er[0] + r1[1] * Er[1] + r1[2] * Er[2]);
+        for (int j = 0; j < 3; ++j) ge[j] += L * Er[j];
+    }
+    for (size_t k = 0; k < g->nf; ++k) {
+        const pg_face *f = g->faces + k;
+        ldbl r[3][3], R[3];
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) r[i][j] = (ldbl)g->v[3 * f->v[i] + j] - P[j];
+            R[i] = sqrtl(r[i][0] * r[i][0] + r[i][1] * r[i][1] + r[i][2] * r[i][2]);
+        }
+        ldbl c[3] = { r[1][1] * r[2][2] - r[1][2] * r[2][1], r[1][2] * r[2][0] - r[1][0] * r[2][2],
+                      r[1][0] * r[2][1] - r[1][1] * r[2][0] };
+        ldbl N = r[0][0] * c[0] + r[0][1] * c[1] + r[0][2] * c[2];
+#define LD3(a, b) (r[a][0] * r[b][0] + r[a][1] * r[b][1] + r[a][2] * r[b][2])
+        ldbl D = R[0] * R[1] * R[2] + R[0] * LD3(1, 2) + R[1] * LD3(2, 0) + R[2] * LD3(0, 1);
+#undef LD3
+        ldbl w = 2 * atan2l(N, D);
+        ldbl sd = f->n[0] * r[0][0] + f->n[1] * r[0][1] + f->n[2] * r[0][2];
+        Uf += w * sd * sd;
+        for (int j = 0; j < 3; ++j) gf[j] += w * sd * f->n[j];
+    }
+    out[0] = 0.5L * g->Grho * (Ue - Uf);
+    for (int j = 0; j < 3; ++j) out[1 + j] = g->Grho * (gf[j] - ge[j]);
+}
+
+START_TEST(accuracy_vs_extended_precision)
+{
+    amigo_shape s;
+    amigo_polygrav *g = load_model("shapes/itokawa_geodesynets_813v_1622f_km.obj", AMIGO_SHAPE_UNITS_KM, 0, 1950.0, &s);
+    double com[3];
+    amigo_polygrav_com(g, com);
+    const double facs[4] = { 1.01, 2.0, 5.0, 10.0 };
+    for (int k = 0; k < 4; ++k)
+        for (size_t v = 0; v < s.n_vertices; v += 97) {
+            double P[3];
+            for (int j = 0; j < 3; ++j) P[j] = com[j] + facs[k] * (s.v_PO_A_m[3 * v + j] - com[j]) + 0.37;
+            amigo_field_sample f[3];
+            ck_assert_int_eq(amigo_polygrav_eval_ref(g, P, &f[0]), AMIGO_OK);
+            ck_assert_int_eq(amigo_polygrav_eval_batch(g, 1, P, &f[1], 1), AMIGO_OK);
+            ck_assert_int_eq(amigo_polygrav_eval(g, P, &f[2]), AMIGO_OK);
+            ldbl t[4];
+            eval_ldbl(g, P, t);
+            ldbl tg = sqrtl(t[1] * t[1] + t[2] * t[2] + t[3] * t[3]);
+            for (int m = 0; m < 3; ++m) {
+                ldbl eU = fabsl(f[m].U_m2ps2 - t[0]) / t[0], d2 = 0;
+                for (int j = 0; j < 3; ++j) d2 += (f[m].g_A_mps2[j] - t[1 + j]) * (f[m].g_A_mps2[j] - t[1 + j]);
+                ck_assert_msg(eU <= 1e-12L && sqrtl(d2) <= 1e-12L * tg, "kernel %d at %g R: U err %Lg g err %Lg", m, facs[k], eU,
+                              sqrtl(d2) / tg);
+            }
+        }
+    amigo_shape_free(&s);
+    amigo_polygrav_destroy(g);
+}
+END_TEST
+
 START_TEST(field_interface_and_accessors)
 {
     amigo_shape s;
@@ -658,6 +733,7 @@ int main(void)
     tcase_add_test(tc, finite_differences_castalia);
     tcase_add_test(tc, fast_matches_scalar_reference);
     tcase_add_test(tc, simd_math_functions);
+    tcase_add_test(tc, accuracy_vs_extended_precision);
     tcase_add_test(tc, itokawa_q64_fast_vs_ref_and_surface);
     tcase_add_test(tc, field_interface_and_accessors);
     tcase_add_test(tc, negative_statuses);
