@@ -19,3 +19,9 @@ target_link_libraries(amigo_gnc_core ${_amigo_gnc_link} amigo_dynamics_core)
 
 amigo_add_unit_tests(amigo_gnc amigo_gnc_core "${AMIGO_GNC_DIR}/test/unit")
 amigo_add_tools(amigo_gnc amigo_gnc_core "${AMIGO_GNC_DIR}/src/tools")
+
+# Script-level check (issue 5): plan with amigo_hop, re-fly each burn-end state with
+# amigo_propagate --stop-on-impact, landing within 0.25 m of the target.
+add_test(NAME amigo_gnc_hop_propagate_check
+         COMMAND bash "${AMIGO_GNC_DIR}/test/scripts/hop_propagate_check.sh" "${CMAKE_BINARY_DIR}/bin")
+set_tests_properties(amigo_gnc_hop_propagate_check PROPERTIES LABELS core TIMEOUT 600)
