@@ -36,7 +36,7 @@ params:
   gains_file: config/asmc.yaml
   dt_s: 0.5                 # lockstep = control = valve period
   h_flight_s: 0.5
-  h_contact_s: 0.01
+  h_contact_s: 0.02
   t_max_s: 43200.0
   dwell_s: 600.0
   site_tolerance_m: 5.0

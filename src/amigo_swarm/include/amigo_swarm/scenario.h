@@ -94,10 +94,10 @@ typedef struct amigo_scenario_params {
     /* numerics */
     double dt_s;              /**< [s] outer (lockstep) step = control and valve period, > 0 (default 0.5) */
     double h_flight_s;        /**< [s] RK4 step away from the terrain, 0 < h <= dt (default 0.5) */
-    double h_contact_s;       /**< [s] RK4 step near / in contact, 0 < h <= h_flight (default 0.01) */
+    double h_contact_s;       /**< [s] RK4 step near / in contact, 0 < h <= h_flight (default 0.02) */
     double gravity_refresh_m; /**< [m] the field is re-evaluated when the robot moved this far from the
                                    last evaluation and linearised with H in between; 0 = exact at every
-                                   right-hand side (default 0.25) */
+                                   right-hand side (default 0.5) */
     double t_max_s;           /**< [s] simulated time limit, > 0 (default 43200) */
     /* mission */
     double dwell_s;           /**< [s] science dwell at each site, >= 0 (default 600) */

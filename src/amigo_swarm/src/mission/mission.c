@@ -547,6 +547,11 @@ static amigo_status sense(amigo_mission *m, mrobot *r)
 static double clearance(const amigo_mission *m, const mrobot *r)
 {
     double best = INFINITY;
+    /* far from the ground: the CoM altitude minus the robot's bounding radius is a lower bound */
+    const amigo_contact_shape *gb = &r->p.contact_shape;
+    double rb = amigo_v3_norm(gb->r_sphere_B_m) + gb->sphere_radius_m;
+    for (size_t k = 0; k < gb->n_corners; ++k) rb = fmax(rb, amigo_v3_norm(gb->r_corner_B_m[k]));
+    if (r->altitude_m - rb > 0.5) return r->altitude_m - rb;
     const amigo_contact_shape *g = &r->p.contact_shape;
     for (size_t k = 0; k <= g->n_corners; ++k) {
         double pB[3], pA[3], rad = 0.0;
@@ -755,8 +760,14 @@ static int brake_now(const amigo_mission *m, mrobot *r)
     /* stage 0 runs while the velocity still has a component against the thrust (it only removes that) */
     if (!stage1 && r->braking) return amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, zA) < -v_td && r->speed > v_td;
     if (!(r->v_n < -v_td)) return 0;
-    double geff[3];
-    if (g_eff_at(m->w, r->y + AMIGO_ROBOT_Y_R, geff, NULL) < 0) return 0;
+    /* effective gravity from the robot's linearised field (no polyhedron evaluation per step) */
+    amigo_field_sample fs;
+    if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || lin_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs) < 0) return 0;
+    double rho[3], wr[3], wwr[3], geff[3];
+    amigo_v3_sub(rho, r->y + AMIGO_ROBOT_Y_R, m->w->com_A_m);
+    amigo_v3_cross(wr, m->w->omega_AN_A, rho);
+    amigo_v3_cross(wwr, m->w->omega_AN_A, wr);
+    amigo_v3_sub(geff, fs.g_A_mps2, wwr);
     double g_n = -amigo_v3_dot(geff, n);
     double a_net = m->a_T * cosz - g_n;
     if (!(a_net > 1e-6)) return 0;

@@ -34,8 +34,8 @@ amigo_scenario_params amigo_scenario_params_default(void)
     p.gains_file[0] = '\0';
     p.dt_s = 0.5;
     p.h_flight_s = 0.5;
-    p.h_contact_s = 0.01;
-    p.gravity_refresh_m = 0.25;
+    p.h_contact_s = 0.02;
+    p.gravity_refresh_m = 0.5;
     p.t_max_s = 43200.0;
     p.dwell_s = 600.0;
     p.popup_apex_s = 300.0;
