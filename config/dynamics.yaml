@@ -29,3 +29,9 @@ gravity:
   recenter_m: 0.05
   # add the gravity-gradient torque from the field's H (robot.h)
   gradient_torque: true
+terrain:
+  # contact queries run on a local BVH of the faces near each robot (src/ros/terrain_patch.h; the same
+  # contact as on the full mesh by construction, tested): [m] how far the CoM may approach the surface in
+  # one node step (>> v dt; 0.25 m covers 5 m/s at dt_s 0.05), and [m] CoM travel that rebuilds the patch
+  margin_m: 0.25
+  rebuild_m: 0.5

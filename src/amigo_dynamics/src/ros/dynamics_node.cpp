@@ -17,6 +17,7 @@
 
 #include "dynamics_convert.h"
 #include "gravity_cache.h"
+#include "terrain_patch.h"
 #include "shim_util.h"
 
 extern "C" {
@@ -39,6 +40,7 @@ struct SimRobot {
     amigo_robot_params p{};
     amigo_robot_input u{};
     GravityCache gravity;
+    TerrainPatch terrain;  // local BVH for the contact queries (terrain_patch.h)
     amigo_robot_world w_local{};  // the world with this robot's gravity cache
     std::unique_ptr<amigo_ode, void (*)(amigo_ode *)> ode{nullptr, amigo_ode_destroy};
     double y[AMIGO_ROBOT_NY] = {0};
@@ -81,6 +83,8 @@ public:
         cmd_timeout_s_ = param_positive(pnh, "cmd_timeout_s");
         h_s_ = param_positive(pnh, "integrator/h_s");
         recenter_m_ = param_positive(pnh, "gravity/recenter_m");
+        patch_margin_m_ = param_positive(pnh, "terrain/margin_m");
+        patch_rebuild_m_ = param_positive(pnh, "terrain/rebuild_m");
         gravity_gradient_ = param_bool(pnh, "gravity/gradient_torque");
         make_world(pnh);
         for (int i = 0; i < n; ++i) robots_.emplace_back(make_robot(nh, pnh, prefix + std::to_string(i + 1)));
@@ -178,6 +182,14 @@ private:
         r->gravity.init(world_.gravity, recenter_m_);
         r->w_local = world_;
         r->w_local.gravity = r->gravity.field();
+        double bound = 0;  // reach of the contact shape from the CoM
+        for (int i = 0; i < 8; ++i) {
+            const double *c = p.contact_shape.r_corner_B_m[i];
+            bound = std::max(bound, std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+        }
+        const double *sc = p.contact_shape.r_sphere_B_m;
+        bound = std::max(bound, std::sqrt(sc[0] * sc[0] + sc[1] * sc[1] + sc[2] * sc[2]) + p.contact_shape.sphere_radius_m);
+        r->terrain.init(&shape_, bvh_, bound, patch_margin_m_, patch_rebuild_m_);
 
         // initial state (physical: required)
         amigo_robot_state st{};
@@ -285,6 +297,14 @@ private:
             const bool stale = !fresh_n && !fresh_w;
             if (stale && !r.stale && (r.nozzle_cmd.valid || r.wheel_cmd.valid)) diag_.inc("stale_" + r.name);
             r.stale = stale;
+            const amigo_bvh *terrain = nullptr;
+            const amigo_status sp = r.terrain.select(r.y + AMIGO_ROBOT_Y_R, &terrain);
+            if (sp < 0) {
+                diag_.core_error("terrain " + r.name, sp);
+                ROS_ERROR_THROTTLE(5.0, "dynamics: %s: terrain patch: %s", r.name.c_str(), amigo_status_str(sp));
+                continue;
+            }
+            r.w_local.terrain = terrain;
             double t_reached = 0, y[AMIGO_ROBOT_NY];
             const amigo_status s = amigo_ode_advance(r.ode.get(), t_next, &t_reached, y, nullptr);
             if (s < 0) {
@@ -405,6 +425,7 @@ private:
     double wall_tick_hz_ = 0;
     long steps_per_tick_ = 1;
     double dt_s_ = 0, rtf_ = 0, publish_period_s_ = 0, cmd_timeout_s_ = 0, h_s_ = 0, recenter_m_ = 0;
+    double patch_margin_m_ = 0, patch_rebuild_m_ = 0;
     bool gravity_gradient_ = true;
     double thrust_max_n_ = 0, isp_s_ = 0, wheel_torque_max_nm_ = 0, wheel_speed_max_radps_ = 0, tol_ = 0;
     amigo_contact_params contact_{};
