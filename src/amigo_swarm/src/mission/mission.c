@@ -741,6 +741,21 @@ static void start_burn(amigo_mission *m, mrobot *r)
          r->altitude_m, bp.tof_s);
 }
 
+/* local vertical (up = -effective gravity, unit) at the robot from its linearised field */
+static int local_up(const amigo_mission *m, mrobot *r, double up[3], double *g_mag)
+{
+    amigo_field_sample fs;
+    if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || lin_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs) < 0) return -1;
+    double rho[3], wr[3], wwr[3];
+    amigo_v3_sub(rho, r->y + AMIGO_ROBOT_Y_R, m->w->com_A_m);
+    amigo_v3_cross(wr, m->w->omega_AN_A, rho);
+    amigo_v3_cross(wwr, m->w->omega_AN_A, wr);
+    amigo_v3_sub(up, wwr, fs.g_A_mps2);
+    double g = amigo_v3_normalize(up);
+    if (g_mag) *g_mag = g;
+    return g > 0 ? 0 : -1;
+}
+
 /* Landing in two braking stages (documented choice, see mission.h). Stage 0: the attitude is the site
  * frame tilted toward -v (the arrival direction); all nozzles fire when the robot is within the braking
  * distance of a hover height above the ground, until its speed is below 3 mm/s (this cancels the
@@ -753,7 +768,10 @@ static int brake_now(const amigo_mission *m, mrobot *r)
     const double v_td = stage1 ? 0.001 : 0.003, h_stop = stage1 ? 0.0 : AMIGO_MISSION_HOVER_M;
     double zB[3] = { 0, 0, 1 }, zA[3];
     amigo_q_rotate(zA, r->y + AMIGO_ROBOT_Y_Q, zB);
+    /* stage 1 descends along the local vertical (thrust collinear with gravity: no drift on a slope) */
+    double up[3], gmag = 0;
     const double *n = r->n_ground;
+    if (stage1 && local_up(m, r, up, &gmag) == 0) n = up;
     r->v_n = amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, n);
     double cosz = amigo_v3_dot(zA, n);
     if (cosz < (stage1 && r->altitude_m < 1.5 ? 0.94 : 0.866)) return 0;
@@ -938,8 +956,12 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         if (r->so.state == AMIGO_SEQ_COAST && !r->touched && r->land_stage == 1) {
             amigo_surface_point sp;
             double q_loc[4];
-            if (amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) >= 0)
-                tilted_frame(q_loc, sp.n_A, r->y + AMIGO_ROBOT_Y_V, (r->altitude_m > 1.5 ? 15.0 : 3.0) * AMIGO_PI / 180.0, r->q_site);
+            double up[3];
+            if (amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) >= 0 && local_up(m, r, up, NULL) == 0) {
+                double q_vert[4];
+                launch_attitude(q_loc, sp.n_A, up, q_vert); /* upright = along the local vertical */
+                tilted_frame(q_vert, up, r->y + AMIGO_ROBOT_Y_V, (r->altitude_m > 3.0 ? 15.0 : 3.0) * AMIGO_PI / 180.0, r->q_site);
+            }
         }
         want_att = 1;
         if (r->so.target == AMIGO_SEQ_TGT_LAUNCH) q_tgt = r->q_launch;
