@@ -25,7 +25,8 @@
  * Torque levels per axis direction (eq 8): u_min = F r_inner (inner alone), u_mid = F r_outer (outer
  * alone), u_max = F (r_inner + r_outer) (both). With 30 uN, 15 mm, 35 mm: 4.5e-7, 1.05e-6, 1.5e-6 N m.
  * Every firing also pushes the robot along +z (F per open nozzle); the hop burn opens all 8 (zero
- * torque, 8 F along +z).
+ * torque, 8 F along +z). The up-righting lift (MODE_LIFT) opens the torque nozzles of the levels plus
+ * both directions of an axis that needs no torque: up to 6 F of lift with u_max on the other axis.
  *
  * Valve timing (CHOICE, documented): on/off per valve period. The bridge is stepped once per valve
  * period (valve_period_s, the valve update rate); a valve commanded open stays open for the whole
@@ -79,7 +80,10 @@ typedef struct amigo_actuators_params {
 typedef enum amigo_actuators_mode {
     AMIGO_ACTUATORS_MODE_OFF = 0,      /**< all valves closed, wheel torque 0 */
     AMIGO_ACTUATORS_MODE_ATTITUDE = 1, /**< x/y torque through the chip levels, z through the wheel */
-    AMIGO_ACTUATORS_MODE_HOP_BURN = 2  /**< all 8 nozzles open (launch burn), z through the wheel */
+    AMIGO_ACTUATORS_MODE_HOP_BURN = 2, /**< all 8 nozzles open (launch burn), z through the wheel */
+    AMIGO_ACTUATORS_MODE_LIFT = 3      /**< up-righting lift: x/y torque levels as in ATTITUDE, and on an
+                                            axis whose level is 0 all 4 of its nozzles (zero torque, 4 F of
+                                            lift); both axes at 0 = the hop burn */
 } amigo_actuators_mode;
 
 /** A torque command (from the attitude controller or the sequencer). */

@@ -123,7 +123,7 @@ amigo_status amigo_actuators_submit(const amigo_actuators_params *p, amigo_actua
     if (amigo_actuators_torque_levels(p, lv) != AMIGO_OK) return AMIGO_ERR_PARAM;
     double tol = 1.0 + p->cmd_tolerance_rel;
     if ((cmd->mode != AMIGO_ACTUATORS_MODE_OFF && cmd->mode != AMIGO_ACTUATORS_MODE_ATTITUDE &&
-         cmd->mode != AMIGO_ACTUATORS_MODE_HOP_BURN) ||
+         cmd->mode != AMIGO_ACTUATORS_MODE_HOP_BURN && cmd->mode != AMIGO_ACTUATORS_MODE_LIFT) ||
         fabs(cmd->u_B_nm[0]) > lv[2] * tol || fabs(cmd->u_B_nm[1]) > lv[2] * tol ||
         fabs(cmd->u_B_nm[2]) > p->wheel_max_torque_nm * tol) {
         s->n_refused_range++;
@@ -178,12 +178,15 @@ amigo_status amigo_actuators_step(const amigo_actuators_params *p, amigo_actuato
     int want[AMIGO_ACTUATORS_N_NOZZLES] = {0};
     if (mode == AMIGO_ACTUATORS_MODE_HOP_BURN) {
         for (int i = 0; i < AMIGO_ACTUATORS_N_NOZZLES; ++i) want[i] = 1;
-    } else if (mode == AMIGO_ACTUATORS_MODE_ATTITUDE) {
+    } else if (mode == AMIGO_ACTUATORS_MODE_ATTITUDE || mode == AMIGO_ACTUATORS_MODE_LIFT) {
         for (int ax = 0; ax < 2; ++ax) {
             int lev;
             (void)amigo_asmc_sat_levels(lv, s->cmd.u_B_nm[ax] * (1.0 + p->cmd_tolerance_rel), &lev);
             o.level_xy[ax] = lev;
-            open_for_level(ax, lev, want);
+            if (lev == 0 && mode == AMIGO_ACTUATORS_MODE_LIFT)
+                for (int k = 0; k < 4; ++k) want[4 * ax + k] = 1; /* balanced pair: lift, no torque */
+            else
+                open_for_level(ax, lev, want);
         }
     }
 

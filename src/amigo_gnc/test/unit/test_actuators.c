@@ -153,6 +153,41 @@ START_TEST(hop_burn_fires_all_nozzles_and_propellant_by_isp)
 }
 END_TEST
 
+START_TEST(lift_mode_balanced_pairs)
+{
+    amigo_actuators_params p = amigo_actuators_params_default();
+    amigo_actuators_state s;
+    amigo_actuators_init(&p, &s);
+    double lv[3];
+    amigo_actuators_torque_levels(&p, lv);
+    amigo_actuators_input in = {0.0, 0.0};
+    amigo_actuators_output o;
+    /* y at -u_max, x at 0: the 4 x nozzles (balanced) + my_inner + my_outer */
+    amigo_actuators_command c = cmd(0.0, AMIGO_ACTUATORS_MODE_LIFT, 0.0, -lv[2], 0.0);
+    ck_assert_int_eq(amigo_actuators_submit(&p, &s, &c), AMIGO_OK);
+    amigo_actuators_step(&p, &s, &in, &o);
+    const int want[8] = {1, 1, 1, 1, 0, 0, 1, 1};
+    for (int i = 0; i < 8; ++i) ck_assert_int_eq(o.valve_cmd[i], want[i]);
+    near(o.torque_B_nm[0], 0.0, 1e-24);
+    near(o.torque_B_nm[1], -lv[2], 1e-24);
+    near(o.force_B_n[2], 6 * p.thrust_n, 1e-20);
+    /* both axes at 0: all 8 (the hop burn) */
+    c = cmd(0.5, AMIGO_ACTUATORS_MODE_LIFT, 0.0, 0.0, 0.0);
+    amigo_actuators_submit(&p, &s, &c);
+    in.t_s = 0.5;
+    amigo_actuators_step(&p, &s, &in, &o);
+    near(o.force_B_n[2], 8 * p.thrust_n, 1e-20);
+    /* both axes torqued: only the torque nozzles */
+    c = cmd(1.0, AMIGO_ACTUATORS_MODE_LIFT, lv[0], lv[1], 0.0);
+    amigo_actuators_submit(&p, &s, &c);
+    in.t_s = 1.0;
+    amigo_actuators_step(&p, &s, &in, &o);
+    near(o.force_B_n[2], 2 * p.thrust_n, 1e-20);
+    near(o.torque_B_nm[0], lv[0], 1e-24);
+    near(o.torque_B_nm[1], lv[1], 1e-24);
+}
+END_TEST
+
 START_TEST(refusal_counting_and_quantisation)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
@@ -376,6 +411,7 @@ int main(void)
     tcase_add_test(tc, params_validate_and_levels);
     tcase_add_test(tc, levels_give_their_torque_and_nozzles);
     tcase_add_test(tc, hop_burn_fires_all_nozzles_and_propellant_by_isp);
+    tcase_add_test(tc, lift_mode_balanced_pairs);
     tcase_add_test(tc, refusal_counting_and_quantisation);
     tcase_add_test(tc, watchdog_turns_everything_off);
     tcase_add_test(tc, minimum_on_time_latch);
