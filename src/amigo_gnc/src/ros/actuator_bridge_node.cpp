@@ -81,7 +81,11 @@ private:
         if (s_.stuck_closed_mask) faults |= amigo_msgs::RobotStatus::FAULT_NOZZLE_STUCK;
         if (s_.n_refused_nonfinite + s_.n_refused_range > 0) faults |= amigo_msgs::RobotStatus::FAULT_BAD_INPUT;
         if (out.propellant_empty) faults |= amigo_msgs::RobotStatus::FAULT_PROPELLANT_LOW;
-        const uint8_t mode = out.watchdog_off ? amigo_msgs::RobotStatus::MODE_IDLE : amigo_msgs::RobotStatus::MODE_COAST;
+        // IDLE while the watchdog holds everything off or the command is zero; COAST (attitude control in
+        // progress) while a non-zero torque is commanded. The hop sequencer node will own the full mode.
+        const bool active = !out.watchdog_off && s_.have_cmd &&
+                            (s_.cmd.u_B_nm[0] != 0.0 || s_.cmd.u_B_nm[1] != 0.0 || s_.cmd.u_B_nm[2] != 0.0);
+        const uint8_t mode = active ? amigo_msgs::RobotStatus::MODE_COAST : amigo_msgs::RobotStatus::MODE_IDLE;
         if (published_status_ && mode == last_mode_ && faults == last_faults_ && (now - last_status_).toSec() < 1.0)
             return;  // every transition is published; otherwise 1 Hz
         amigo_msgs::RobotStatus rs;
