@@ -13,8 +13,9 @@ real_time_factor: 20.0
 # [Hz] wall-clock rate of the node's timer: each tick runs round(real_time_factor / (wall_tick_hz dt_s))
 # steps (at least 1) and publishes /clock once (every node receives /clock: 1 kHz x 30 nodes is a load)
 wall_tick_hz: 200.0
-# [s] sim-time period of odom / TF / wheel, nozzle and contact state
-publish_period_s: 0.1
+# [s] sim-time period of odom / TF / wheel, nozzle and contact state (half the control period of
+# config/asmc.yaml dt_s: every control step sees fresh odometry)
+publish_period_s: 0.25
 # [s] commands (nozzle_cmd, wheel_cmd) older than this (sim time) are replaced by zero thrust and zero
 # wheel torque (>= the actuator bridge's watchdog_timeout_s)
 cmd_timeout_s: 2.0
