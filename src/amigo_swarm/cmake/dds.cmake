@@ -12,9 +12,10 @@ file(MAKE_DIRECTORY "${AMIGO_SWARM_IDL_DIR}")
 find_program(AMIGO_IDLC idlc REQUIRED)
 add_custom_command(
   OUTPUT "${AMIGO_SWARM_IDL_DIR}/AmigoLink.c" "${AMIGO_SWARM_IDL_DIR}/AmigoLink.h"
-  COMMAND ${AMIGO_IDLC} -o "${AMIGO_SWARM_IDL_DIR}" "${AMIGO_SWARM_DIR}/idl/AmigoLink.idl"
-  DEPENDS "${AMIGO_SWARM_DIR}/idl/AmigoLink.idl"
-  COMMENT "idlc AmigoLink.idl")
+  COMMAND ${CMAKE_COMMAND} -DIDLC=${AMIGO_IDLC} -DOUT=${AMIGO_SWARM_IDL_DIR}
+          -DIDL=${AMIGO_SWARM_DIR}/idl/AmigoLink.idl -P "${AMIGO_SWARM_DIR}/cmake/idlc_strict.cmake"
+  DEPENDS "${AMIGO_SWARM_DIR}/idl/AmigoLink.idl" "${AMIGO_SWARM_DIR}/cmake/idlc_strict.cmake"
+  COMMENT "idlc AmigoLink.idl (every type's extensibility explicit)")
 
 file(GLOB AMIGO_SWARM_DDS_SRC CONFIGURE_DEPENDS "${AMIGO_SWARM_DIR}/src/dds/*.c")
 add_library(amigo_swarm_dds STATIC ${AMIGO_SWARM_DDS_SRC} "${AMIGO_SWARM_IDL_DIR}/AmigoLink.c")
