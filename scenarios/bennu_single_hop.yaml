@@ -1,4 +1,4 @@
-# One AMIGO, one ~22 m hop on Bennu (OSIRIS-REx shape model, 14744 faces). SI, asteroid_fixed metres.
+# One AMIGO, one ~25 m hop on Bennu (northern hemisphere, gentle terrain) (OSIRIS-REx shape model, 14744 faces). SI, asteroid_fixed metres.
 scenario: bennu_single_hop
 seed: 7
 body:
@@ -10,8 +10,8 @@ body:
   period_s: 15465.8         # 4.296057 h
 robots:
   - name: amigo1
-    start_m: [210.08, 0.00, 121.29]
-    sites_m: [[208.74, 21.94, 121.18]]
+    start_m: [-87.49, 6.12, 217.08]
+    sites_m: [[-88.14, -18.73, 212.28]]
 params:
   gains_file: config/asmc.yaml
   dwell_s: 300.0

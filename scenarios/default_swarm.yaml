@@ -10,19 +10,20 @@ body:
   units: km
   gm_m3s2: 2.34268          # body_constants.csv (G * 3.51e10 kg)
   period_s: 43675.2         # 12.132 h
-robots:
+robots:                     # start points and sites on gentle terrain (slope to the local vertical < 6 deg
+                            # within 5 m; a 10 cm cube under a 1 m sphere tips on steeper ground)
   - name: amigo1
-    start_m: [65.85, 0.00, 114.06]
-    sites_m: [[64.44, 11.36, 113.33], [60.74, 22.11, 111.95], [65.76, 37.96, 108.44]]
+    start_m: [62.38, 17.89, 112.40]
+    sites_m: [[54.35, 19.78, 113.51], [48.40, 30.24, 112.01], [43.37, 36.39, 111.12]]
   - name: amigo2
-    start_m: [0.00, 111.56, 64.41]
-    sites_m: [[-18.21, 103.25, 73.41], [-39.87, 109.53, 67.30], [-56.62, 98.06, 79.29]]
+    start_m: [-16.92, 95.97, 81.77]
+    sites_m: [[-23.74, 95.20, 82.32], [-33.62, 103.46, 73.37], [-44.62, 91.49, 85.41]]
   - name: amigo3
-    start_m: [-65.56, 0.00, 113.56]
-    sites_m: [[-64.03, -11.29, 112.61], [-70.99, -25.84, 107.89], [-64.56, -37.27, 106.46]]
+    start_m: [-75.13, 27.35, 110.05]
+    sites_m: [[-70.04, 20.08, 112.20], [-72.52, 5.07, 111.94], [-58.67, 0.00, 115.14]]
   - name: amigo4
-    start_m: [0.00, -107.95, 62.33]
-    sites_m: [[8.23, -94.02, 79.19], [19.21, -108.92, 63.85], [36.04, -99.03, 73.79]]
+    start_m: [-32.93, -90.47, 80.78]
+    sites_m: [[-24.97, -87.08, 84.47], [-28.92, -100.86, 70.78], [-22.52, -105.93, 65.07]]
 params:
   # regolith (assumed, contact.h defaults): corner and sphere penalty stiffness/damping, friction
   K_cube_npm: 200.0

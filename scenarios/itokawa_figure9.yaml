@@ -1,5 +1,5 @@
 # Figure 9 of the paper: one robot on Itokawa from an initial to a final position through two waypoints
-# (three legs of ~31, ~32 and ~50 m). SI, asteroid_fixed metres.
+# (three legs of ~43, ~46 and ~30 m; points on gentle terrain). SI, asteroid_fixed metres.
 scenario: itokawa_figure9
 seed: 9
 body:
@@ -11,8 +11,8 @@ body:
   period_s: 43675.2
 robots:
   - name: amigo1
-    start_m: [60.62, 105.00, 32.49]
-    sites_m: [[31.04, 115.85, 32.14], [0.00, 122.25, 32.76], [-48.12, 132.21, 37.70]]
+    start_m: [43.34, 107.28, 53.95]
+    sites_m: [[4.17, 119.40, 41.14], [-17.71, 100.45, 76.86], [-44.62, 91.49, 85.41]]
 params:
   gains_file: config/asmc.yaml
   dwell_s: 120.0
