@@ -123,7 +123,8 @@ amigo_link_params amigo_link_params_default(void);
  * interface is loopback ("lo", 127.x.x.x, localhost) and every peer is 127.x.x.x / localhost --
  * except that, when the process runs in a test-created network namespace (amigo_link_in_test_netns()),
  * interfaces may be any named interface and peers private IPv4 addresses
- * (10/8, 172.16/12, 192.168/16). XML comments are ignored.
+ * (10/8, 172.16/12, 192.168/16). Network partitions (addresses of their own) are refused. XML
+ * comments are ignored.
  * @param eb out (may be NULL): why a configuration was refused
  * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM (refused).
  */

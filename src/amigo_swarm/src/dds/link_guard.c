@@ -232,6 +232,11 @@ amigo_status amigo_link_guard_check_ns(const char *config_xml, int in_test_netns
             goto done;
         }
     }
+    /* network partitions map topics to their own (possibly unicast, possibly remote) addresses */
+    if (find_tag(x, "NetworkPartition") != NULL || find_tag(x, "NetworkPartitions") != NULL) {
+        st = amigo_errbuf_set(eb, AMIGO_ERR_PARAM, "network partitions (their own addresses) are not accepted");
+        goto done;
+    }
     if (n_peer == 0) {
         st = amigo_errbuf_set(eb, AMIGO_ERR_PARAM, "the configuration must list unicast peers (<Peers><Peer address=\"127.0.0.1\"/></Peers>)");
         goto done;

@@ -45,6 +45,8 @@ static const char *bad[] = {
     HEAD LO_IF MC_OFF MID "<Peer/>" TAIL,                                                /* peer without address */
     "<Whatever/>",                                                                       /* not a Cyclone config */
     HEAD LO_IF "<!-- x -->" "<AllowMulticast>true</AllowMulticast>" MID LO_PEER TAIL,    /* after a comment */
+    HEAD LO_IF MC_OFF MID LO_PEER "</Peers></Discovery><Partitioning><NetworkPartitions><NetworkPartition "
+         "Name=\"p\" Address=\"8.8.8.8\"/></NetworkPartitions></Partitioning><Discovery><Peers>" TAIL, /* partition */
 };
 
 START_TEST(accepts_loopback_configurations)
