@@ -419,7 +419,7 @@ typedef struct mrobot {
     /* sensing */
     int in_contact, touched, braking, contact_seen;
     double v_n;
-    int land_stage, brake_events;
+    int land_stage, brake_events, trims;
     double altitude_m, att_err, speed, rate, tilt, n_ground[3];
     double u_cmd[3];
     int sleeping;
@@ -761,7 +761,7 @@ static int local_up(const amigo_mission *m, mrobot *r, double up[3], double *g_m
  * distance of a hover height above the ground, until its speed is below 3 mm/s (this cancels the
  * horizontal velocity too). Stage 1: the target becomes the upright local surface frame; the robot falls
  * while it turns, then brakes again along the normal to touch down at ~6 mm/s on its four corners. */
-#define AMIGO_MISSION_HOVER_M 6.0
+#define AMIGO_MISSION_HOVER_M 10.0
 static int brake_now(const amigo_mission *m, mrobot *r)
 {
     const int stage1 = r->land_stage == 1;
@@ -774,7 +774,8 @@ static int brake_now(const amigo_mission *m, mrobot *r)
     if (stage1 && local_up(m, r, up, &gmag) == 0) n = up;
     r->v_n = amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, n);
     double cosz = amigo_v3_dot(zA, n);
-    if (cosz < (stage1 && r->altitude_m < 1.5 ? 0.94 : 0.866)) return 0;
+    if (cosz < (stage1 ? (r->altitude_m < 1.5 ? 0.94 : 0.866) : (r->trims > 0 ? 0.64 : 0.866))) return 0;
+    if (!stage1 && r->trims > 0 && !r->braking && r->att_err > 0.05) return 0; /* trim: aligned first */
     /* stage 0 runs while the velocity still has a component against the thrust (it only removes that) */
     if (!stage1 && r->braking) return amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, zA) < -v_td && r->speed > v_td;
     if (!(r->v_n < -v_td)) return 0;
@@ -873,7 +874,7 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
             r->liftoffs = 0;
             amigo_asmc_reset(&r->cp, &r->cs);
             break;
-        case AMIGO_SEQ_BURN: start_burn(m, r); r->touched = 0; r->land_stage = 0; r->brake_events = 0; break;
+        case AMIGO_SEQ_BURN: start_burn(m, r); r->touched = 0; r->land_stage = 0; r->brake_events = 0; r->trims = 0; break;
         case AMIGO_SEQ_TOUCHDOWN:
             if (!r->touched) emit(m, r->index, "touchdown at %.4f m/s, %.1f deg from the local normal", r->speed, r->tilt * 180.0 / AMIGO_PI);
             r->touched = 1;
@@ -944,9 +945,16 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         }
         if (r->braking && r->so.state == AMIGO_SEQ_COAST) {
             r->braking = 0;
-            if (r->land_stage == 0) {
-                amigo_surface_point sp;
-                double q_loc[4];
+            amigo_surface_point sp;
+            double q_loc[4];
+            if (r->land_stage == 0 && r->speed > 0.006 && r->trims < 2 && r->altitude_m > 6.0 &&
+                amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) >= 0) {
+                /* velocity left across the thrust: re-aim against it (up to 45 deg) and brake again */
+                tilted_frame(q_loc, sp.n_A, r->y + AMIGO_ROBOT_Y_V, 45.0 * AMIGO_PI / 180.0, r->q_site);
+                r->trims++;
+                amigo_asmc_reset(&r->cp, &r->cs);
+                emit(m, r->index, "braking trim %d: %.4f m/s left at %.2f m, re-aiming", r->trims, r->speed, r->altitude_m);
+            } else if (r->land_stage == 0) {
                 if (amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) >= 0) memcpy(r->q_site, q_loc, sizeof q_loc);
                 r->land_stage = 1;
                 amigo_asmc_reset(&r->cp, &r->cs);
