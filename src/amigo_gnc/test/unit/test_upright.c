@@ -5,9 +5,14 @@
  * the robot starting at rest on its side (sphere and one bottom cube edge down, the tilt found by
  * letting it settle from the closed-form side-rest tilt), the controller's chip levels turned into
  * nozzle thrusts by the actuator bridge (actuators.h) every 0.5 s, RK4 at h = 4 ms (integrator.h)
- * with the contact projection. The planar model of the paper (eqs 32-46) is not in the repository
- * yet: the 3D model is the "equivalent in 3D" of issue 6 item 3, the planar law applied per body axis
- * through amigo_upright_input_from_3d().
+ * with the contact projection: the "equivalent in 3D" of issue 6 item 3, the planar law applied per
+ * body axis through amigo_upright_input_from_3d().
+ * Planar: the BODY team's planar.h (eqs 32-43 by Lagrange, rigid corner + sphere geometry), whose
+ * virtual work has the control torque only (eq 37, no thrust force). Reference: the static bound --
+ * the gravity moment about the corner at the side rest, m g |r| sin(38.6 - 29.7 deg), must be below
+ * u_max = 1.5e-6 N m: 1.0e-6 at 6e-5 m/s^2 (Bennu-like; must reach theta = pi/2 across K, C, mu) and
+ * 1.66e-6 at 1e-4 (must NOT). The model has one corner, so upright is not a rest state there (the
+ * second bottom corner would land): success = theta reaches pi/2 - tol.
  * Success (a property, no tolerance tuning): within 1600 s the robot stands on its cube's bottom face
  * (tilt < 1 deg, the sphere out of contact, the 4 bottom corners in contact) at rest (|v| < 1e-4 m/s,
  * |w| < 1e-3 rad/s) and stays so. Swept: K_cube in {50, 200, 500, 1000} N/m (sphere K/4), C in
@@ -25,6 +30,7 @@
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/contact.h"
 #include "amigo_dynamics/integrator.h"
+#include "amigo_dynamics/planar.h"
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/vec.h"
@@ -480,6 +486,105 @@ END_TEST
 START_TEST(uprights_damping_and_friction) { sweep(5, 10); }
 END_TEST
 
+/* ---------------- planar model (planar.h, the paper's eqs 32-43, torque only) ---------------- */
+
+typedef struct planar_result {
+    double theta_rest;     /* rest angle before the manoeuvre */
+    int reached;           /* theta came within tol of pi/2 (the second bottom corner lands there) */
+    double t_reach_s, rate_at_reach, prop_ns; /* time, |theta'| then, nozzle-seconds until then */
+} planar_result;
+
+static void planar_rk4(const amigo_planar_params *p, double *y, double u, double h)
+{
+    double k1[6], k2[6], k3[6], k4[6], t[6];
+    ck_assert(amigo_planar_deriv(p, y, u, k1, NULL) >= 0);
+    for (int i = 0; i < 6; ++i) t[i] = y[i] + 0.5 * h * k1[i];
+    ck_assert(amigo_planar_deriv(p, t, u, k2, NULL) >= 0);
+    for (int i = 0; i < 6; ++i) t[i] = y[i] + 0.5 * h * k2[i];
+    ck_assert(amigo_planar_deriv(p, t, u, k3, NULL) >= 0);
+    for (int i = 0; i < 6; ++i) t[i] = y[i] + h * k3[i];
+    ck_assert(amigo_planar_deriv(p, t, u, k4, NULL) >= 0);
+    for (int i = 0; i < 6; ++i) y[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+/* Rigid geometry (corner + sphere), tipped toward +x at the side-rest angle, settled 200 s, then the
+ * controller's torque channel (chip levels; the planar model has no thrust force, eq 37) for 1500 s. */
+static void run_planar(double g, double K1, double C1, double mu, planar_result *r)
+{
+    amigo_planar_params p = amigo_planar_params_default();
+    p.g_mps2 = g;
+    p.K_npm[0] = K1;
+    p.K_npm[1] = K1 / 8.0;
+    p.C_nspm[0] = C1;
+    p.C_nspm[1] = C1 / 2.0;
+    p.mu_d = mu;
+    ck_assert_int_eq(amigo_planar_params_validate(&p), AMIGO_OK);
+    /* side rest: the corner and the sphere's bottom at the same height */
+    double lo = 0.3, hi = 1.5;
+    for (int it = 0; it < 100; ++it) {
+        double th = 0.5 * (lo + hi), c = cos(th), sn = sin(th);
+        double yc = p.corner_B_m[0] * (-c) + p.corner_B_m[1] * sn;
+        double ys = p.sphere_B_m[0] * (-c) + p.sphere_B_m[1] * sn - p.sphere_radius_m;
+        if (ys < yc) lo = th; else hi = th; /* sphere lower: tilt further (smaller theta) */
+    }
+    double th0 = 0.5 * (lo + hi), c = cos(th0), sn = sin(th0);
+    double yc = p.corner_B_m[0] * (-c) + p.corner_B_m[1] * sn;
+    double y[6] = {0.0, -yc + 1e-5, th0, 0, 0, 0};
+    const double h = 0.005;
+    for (int k = 0; k < (int)(200.0 / h); ++k) planar_rk4(&p, y, 0.0, h);
+    memset(r, 0, sizeof *r);
+    r->theta_rest = y[2];
+    r->t_reach_s = NAN;
+    amigo_upright_params up = amigo_upright_params_default();
+    up.x_ref_m = y[0];
+    amigo_upright_state us;
+    amigo_upright_init(&up, &us);
+    const int n_sub = (int)(up.dt_s / h + 0.5);
+    for (double t = 0; t < 1500.0; t += up.dt_s) {
+        amigo_planar_output po;
+        double ds[6];
+        ck_assert(amigo_planar_deriv(&p, y, 0.0, ds, &po) >= 0);
+        amigo_upright_input in = {y[0], po.y_c_m[0], y[2], y[3], y[4], y[5]};
+        amigo_upright_output uo;
+        ck_assert(amigo_upright_step(&up, &us, &in, &uo) >= 0);
+        if (!r->reached) r->prop_ns += uo.n_nozzles * up.dt_s;
+        for (int k = 0; k < n_sub; ++k) planar_rk4(&p, y, uo.u_nm, h);
+        if (!r->reached && y[2] >= 0.5 * AMIGO_PI - up.tol_theta_rad) {
+            r->reached = 1;
+            r->t_reach_s = t + up.dt_s;
+            r->rate_at_reach = fabs(y[5]);
+        }
+    }
+}
+
+/* The pure-torque reachability bound: the gravity moment about the corner at the side rest must be
+ * below u_max. m g |r_corner->CoM| sin(tilt_rest - tilt_tip): ~1.66e-6 N m at 1e-4 m/s^2 (> 1.5e-6:
+ * impossible with the torque alone) and ~1.0e-6 at 6e-5 (Bennu-like: possible). */
+START_TEST(planar_model_torque_only)
+{
+    planar_result r;
+    const double K[3] = {100.0, 400.0, 2000.0}, C[3] = {4.0, 17.0, 40.0}, mu[3] = {0.2, 0.6, 1.0};
+    for (int i = 0; i < 7; ++i) {
+        double k = 400.0, cc = 17.0, m = 0.6;
+        if (i < 2) k = K[i == 0 ? 0 : 2];
+        else if (i < 4) cc = C[i == 2 ? 0 : 2];
+        else if (i < 6) m = mu[i == 4 ? 0 : 2];
+        (void)K[1]; (void)C[1]; (void)mu[1];
+        run_planar(6e-5, k, cc, m, &r);
+        printf("planar (torque only, g 6e-5) K1 %6.1f C1 %5.1f mu %.1f: rest theta %.4f rad -> %s after %.1f s "
+               "(|theta'| %.2e rad/s), %.0f nozzle-s\n", k, cc, m, r.theta_rest, r.reached ? "upright" : "NOT upright",
+               r.t_reach_s, r.rate_at_reach, r.prop_ns);
+        fflush(stdout);
+        ck_assert(r.theta_rest < 0.5 * AMIGO_PI - 0.6); /* tipped: > 34 deg from upright */
+        ck_assert_msg(r.reached, "K %g C %g mu %g", k, cc, m);
+    }
+    run_planar(1e-4, 400.0, 17.0, 0.6, &r);
+    printf("planar (torque only, g 1e-4): %s (the gravity moment 1.66e-6 N m exceeds u_max)\n",
+           r.reached ? "upright" : "NOT upright");
+    ck_assert(!r.reached);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("upright");
@@ -491,6 +596,7 @@ int main(void)
     tcase_add_test(tc, step_negative_statuses);
     tcase_add_test(tc, uprights_nominal_and_stiffness);
     tcase_add_test(tc, uprights_damping_and_friction);
+    tcase_add_test(tc, planar_model_torque_only);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
