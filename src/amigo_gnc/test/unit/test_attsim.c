@@ -9,6 +9,7 @@
  * - Closed forms: the double-integrator minimum time (x0 = 1, v0 = 0, a = 1 -> 2 s; x0 = 0, v0 = 1 ->
  *   1 + sqrt 2 s), the default robot's mass properties (thin shell + cube + parallel axis) to 1e-12.
  * - Properties: rest at the target stays there with zero propellant; determinism (run twice, bytes).
+ * - Convergence order: RK4's error ratio ~16 per halving of h (rk4_fourth_order).
  * Runs: each closed loop of 8000 s at h = 0.25 s is ~30 ms; the file stays well under the 60 s budget. */
 #include <check.h>
 #include <math.h>
@@ -300,6 +301,35 @@ START_TEST(determinism_callback_stop_and_negative_statuses)
 }
 END_TEST
 
+/* RK4 order: over 40 s from Figure 12's state (the controller's levels are identical in every run, so
+ * the plant sees the same piecewise-constant torque), the error against h = 1/64 s falls by ~2^4 per
+ * halving of h. Accepted ratio band [10, 22] (the asymptotic 16 with the h^5 terms still present). */
+START_TEST(rk4_fourth_order)
+{
+    const double hs[4] = {0.5, 0.25, 0.125, 1.0 / 64.0};
+    double fin[4][7];
+    for (int k = 0; k < 4; ++k) {
+        amigo_attsim_params p = amigo_attsim_params_default();
+        p.t_end_s = 40.0;
+        p.h_s = hs[k];
+        amigo_attsim_result r;
+        ck_assert_int_eq(amigo_attsim_run(&p, Q12, W12, NULL, NULL, NULL, NULL, &r), AMIGO_OK);
+        memcpy(fin[k], r.q_RB, 4 * sizeof(double));
+        memcpy(fin[k] + 4, r.omega_BR_B, 3 * sizeof(double));
+    }
+    double e[3];
+    for (int k = 0; k < 3; ++k) {
+        e[k] = 0.0;
+        for (int i = 0; i < 4; ++i) e[k] = fmax(e[k], fabs(fin[k][i] - fin[3][i]));
+    }
+    printf("RK4 errors at 40 s: h 0.5 %.3e, 0.25 %.3e, 0.125 %.3e (ratios %.1f, %.1f)\n", e[0], e[1], e[2],
+           e[0] / e[1], e[1] / e[2]);
+    ck_assert(e[0] > 0.0 && e[0] < 1e-6);
+    ck_assert(e[0] / e[1] >= 10.0 && e[0] / e[1] <= 22.0);
+    ck_assert(e[1] / e[2] >= 10.0 && e[1] / e[2] <= 22.0);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("attsim");
@@ -313,6 +343,7 @@ int main(void)
     tcase_add_test(tc, rest_at_target_stays_without_propellant);
     tcase_add_test(tc, double_integrator_closed_forms_and_bound);
     tcase_add_test(tc, robot_inertia_closed_form);
+    tcase_add_test(tc, rk4_fourth_order);
     tcase_add_test(tc, determinism_callback_stop_and_negative_statuses);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
