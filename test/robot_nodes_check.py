@@ -166,6 +166,54 @@ class RobotNodes(unittest.TestCase):
         w = o1.twist.twist.angular
         self.assertLess((w.x ** 2 + w.y ** 2 + w.z ** 2) ** 0.5, 1e-2)
 
+    def test_hop_burn(self):
+        """hop_burn_cmd -> the bridge opens all 8 valves -> the dynamics applies 8 x 30 uN along body +z:
+        the robot (upright on Itokawa, weight ~1e-4 N) leaves the ground and climbs; robot_status says BURN."""
+        from amigo_msgs.msg import NozzleState, RobotStatus
+        from nav_msgs.msg import Odometry
+        from rosgraph_msgs.msg import Clock
+        from std_msgs.msg import Bool
+        r = self.robot
+        pub = rospy.Publisher("/%s/hop_burn_cmd" % r, Bool, queue_size=1)
+        deadline = time.time() + WALL_TIMEOUT_S
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertGreater(pub.get_num_connections(), 0)
+        while rospy.wait_for_message("/clock", Clock, timeout=WALL_TIMEOUT_S).clock.to_sec() < 60.0:
+            time.sleep(0.1)  # settled after the start (see test_dynamics_rejects_bad_inputs)
+        seen = {"all_open": False, "burn_mode": False}
+
+        def on_nozzle(m):
+            if all(m.valve_open) and all(abs(t - 30e-6) < 1e-9 for t in m.thrust_n):
+                seen["all_open"] = True
+
+        def on_status(m):
+            if m.mode == RobotStatus.MODE_BURN:
+                seen["burn_mode"] = True
+        subs = [rospy.Subscriber("/%s/nozzle_state" % r, NozzleState, on_nozzle),
+                rospy.Subscriber("/%s/robot_status" % r, RobotStatus, on_status)]
+        o0 = rospy.wait_for_message("/%s/odom" % r, Odometry, timeout=WALL_TIMEOUT_S)
+        t0 = o0.header.stamp.to_sec()
+        while not rospy.is_shutdown():
+            pub.publish(Bool(data=True))
+            time.sleep(0.1)
+            o1 = rospy.wait_for_message("/%s/odom" % r, Odometry, timeout=WALL_TIMEOUT_S)
+            if o1.header.stamp.to_sec() - t0 > 60.0:
+                break
+        pub.publish(Bool(data=False))
+        for s_ in subs:
+            s_.unregister()
+        self.assertTrue(seen["all_open"], "nozzle_state never showed all 8 valves at 30 uN")
+        self.assertTrue(seen["burn_mode"], "robot_status never reported BURN")
+        # climbed along its body z (= the outward normal: it started upright): net ~1.3e-4 m/s^2 for
+        # ~60 s gives ~8 mm/s and ~0.2 m; require clearly more than any settling motion (1 cm/s, 1 cm)
+        v = o1.twist.twist.linear  # body axes
+        a, b = o0.pose.pose.position, o1.pose.pose.position
+        rospy.loginfo("hop_burn: %.1f s of burn: body-z velocity %.4g m/s, moved %.4g m", o1.header.stamp.to_sec() - t0,
+                      v.z, ((a.x - b.x) ** 2 + (a.y - b.y) ** 2 + (a.z - b.z) ** 2) ** 0.5)
+        self.assertGreater(v.z, 2e-3, "body-z velocity after the burn: %.3g m/s" % v.z)
+        self.assertGreater(((a.x - b.x) ** 2 + (a.y - b.y) ** 2 + (a.z - b.z) ** 2) ** 0.5, 0.03)
+
     def test_tf_frames(self):
         r = self.robot
         frames = ["asteroid_fixed", "%s/base_link" % r, "%s/cube_link" % r, "%s/sphere_link" % r,

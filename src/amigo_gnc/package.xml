@@ -11,6 +11,7 @@
   <depend>roscpp</depend>
   <depend>amigo_msgs</depend>
   <depend>amigo_dynamics</depend>
+  <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>diagnostic_msgs</depend>

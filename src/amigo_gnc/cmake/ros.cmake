@@ -2,9 +2,9 @@
 # actuator bridge nodes, and their msg <-> struct converters (gtest, no master). Owned by the ROS engineer.
 # Helper functions and shim_util.h come from amigo_dynamics/cmake/ros.cmake (configured first: package
 # dependency order).
-find_package(catkin REQUIRED COMPONENTS roscpp amigo_msgs amigo_dynamics geometry_msgs nav_msgs diagnostic_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp amigo_msgs amigo_dynamics std_msgs geometry_msgs nav_msgs diagnostic_msgs)
 catkin_package(INCLUDE_DIRS include LIBRARIES amigo_gnc_core
-               CATKIN_DEPENDS roscpp amigo_msgs amigo_dynamics geometry_msgs nav_msgs diagnostic_msgs)
+               CATKIN_DEPENDS roscpp amigo_msgs amigo_dynamics std_msgs geometry_msgs nav_msgs diagnostic_msgs)
 if(NOT COMMAND amigo_ros_target)
   message(FATAL_ERROR "amigo_gnc/cmake/ros.cmake needs amigo_dynamics/cmake/ros.cmake configured first")
 endif()

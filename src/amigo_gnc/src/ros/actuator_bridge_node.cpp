@@ -5,6 +5,7 @@
 // valve off when commands stop. Publishes nozzle_cmd, wheel_cmd, wrench_cmd (to the dynamics node) and
 // robot_status. Topics and parameters: docs/ros_api.md.
 #include <amigo_msgs/RobotStatus.h>
+#include <std_msgs/Bool.h>
 
 #include "gnc_convert.h"
 #include "gnc_params.h"
@@ -27,6 +28,7 @@ public:
         pub_status_ = nh.advertise<amigo_msgs::RobotStatus>("robot_status", 10, true);
         sub_torque_ = nh.subscribe("torque_cmd", 10, &ActuatorBridgeShim::on_torque, this);
         sub_wheel_ = nh.subscribe("wheel_state", 10, &ActuatorBridgeShim::on_wheel, this);
+        sub_burn_ = nh.subscribe("hop_burn_cmd", 10, &ActuatorBridgeShim::on_burn, this);
         timer_ = nh.createTimer(ros::Duration(p_.valve_period_s), &ActuatorBridgeShim::step, this);
         diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent &) { publish_diag(); });
     }
@@ -38,6 +40,12 @@ private:
             return;
         }
         torque_.set(*m, ros::Time::now());
+        new_cmd_ = true;
+    }
+    // hop burn: true = fire all 8 nozzles while asserted (re-send within watchdog_timeout_s, or the
+    // watchdog ends the burn); false = back to the torque commands
+    void on_burn(const std_msgs::Bool::ConstPtr &m) {
+        burn_.set(m->data, ros::Time::now());
         new_cmd_ = true;
     }
     void on_wheel(const amigo_msgs::WheelState::ConstPtr &m) {
@@ -53,7 +61,13 @@ private:
         if (new_cmd_) {
             new_cmd_ = false;
             // the command's time is its receive time in this node's clock (the watchdog's reference)
-            const amigo_actuators_command c = to_actuators_command(torque_.value, torque_.stamp.toSec());
+            amigo_actuators_command c = to_actuators_command(torque_.value, torque_.stamp.toSec());
+            if (burn_.valid && burn_.value) {  // all nozzles; z torque (wheel) from the latest torque command
+                c.mode = AMIGO_ACTUATORS_MODE_HOP_BURN;
+                c.t_s = burn_.stamp.toSec();
+                c.u_B_nm[0] = c.u_B_nm[1] = 0.0;
+                if (!torque_.valid) c.u_B_nm[2] = 0.0;
+            }
             const amigo_status st = amigo_actuators_submit(&p_, &s_, &c);
             if (st < 0)
                 ROS_ERROR_THROTTLE(5.0, "actuator_bridge %s: command refused: %s", robot_.c_str(), amigo_status_str(st));
@@ -85,7 +99,9 @@ private:
         // progress) while a non-zero torque is commanded. The hop sequencer node will own the full mode.
         const bool active = !out.watchdog_off && s_.have_cmd &&
                             (s_.cmd.u_B_nm[0] != 0.0 || s_.cmd.u_B_nm[1] != 0.0 || s_.cmd.u_B_nm[2] != 0.0);
-        const uint8_t mode = active ? amigo_msgs::RobotStatus::MODE_COAST : amigo_msgs::RobotStatus::MODE_IDLE;
+        uint8_t mode = active ? amigo_msgs::RobotStatus::MODE_COAST : amigo_msgs::RobotStatus::MODE_IDLE;
+        if (!out.watchdog_off && s_.have_cmd && s_.cmd.mode == AMIGO_ACTUATORS_MODE_HOP_BURN)
+            mode = amigo_msgs::RobotStatus::MODE_BURN;
         if (published_status_ && mode == last_mode_ && faults == last_faults_ && (now - last_status_).toSec() < 1.0)
             return;  // every transition is published; otherwise 1 Hz
         amigo_msgs::RobotStatus rs;
@@ -93,7 +109,7 @@ private:
         rs.header.frame_id = base_;
         rs.robot = robot_;
         rs.mode = mode;
-        rs.mode_name = mode == amigo_msgs::RobotStatus::MODE_IDLE ? "IDLE" : "COAST";
+        rs.mode_name = mode == amigo_msgs::RobotStatus::MODE_IDLE ? "IDLE" : mode == amigo_msgs::RobotStatus::MODE_BURN ? "BURN" : "COAST";
         rs.previous_mode = published_status_ ? last_mode_ : mode;
         rs.propellant_kg = s_.propellant_kg;
         rs.faults = faults;
@@ -123,9 +139,10 @@ private:
     ros::Time last_status_;
     Latest<geometry_msgs::WrenchStamped> torque_;
     Latest<amigo_msgs::WheelState> wheel_;
+    Latest<bool> burn_;
     Diagnostics diag_;
     ros::Publisher pub_nozzle_, pub_wheel_, pub_wrench_, pub_status_;
-    ros::Subscriber sub_torque_, sub_wheel_;
+    ros::Subscriber sub_torque_, sub_wheel_, sub_burn_;
     ros::Timer timer_, diag_timer_;
 };
 
