@@ -4,7 +4,8 @@
  *   settle at the target (|q_v| <= 0.01, |w| <= 2e-4 rad/s until t_end) within 2x the bang-bang
  *   bound (issue 6's aim), with x/y torques only at the chip's levels and the wheel within its limits.
  *   The figures (settle time, bound, overshoot, propellant) are printed for the report.
- * - Robustness: plant inertia +-20 % (the controller does not use J), each nozzle stuck closed,
+ * - Robustness: plant inertia +-20 % (the controller does not use J), the URDF robot's inertia
+ *   (robot.h default, +39 % on x/y from the cameras), each nozzle stuck closed,
  *   SRP + gravity-gradient disturbances: settle before t_end (no tighter claim: these are properties).
  * - Closed forms: the double-integrator minimum time (x0 = 1, v0 = 0, a = 1 -> 2 s; x0 = 0, v0 = 1 ->
  *   1 + sqrt 2 s), the default robot's mass properties (thin shell + cube + parallel axis) to 1e-12.
@@ -17,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/attsim.h"
 
@@ -106,6 +108,28 @@ START_TEST(robust_to_inertia_error)
             ck_assert(r.settled);
             ck_assert(r.settle_s <= 2.0 * tb);
         }
+}
+END_TEST
+
+/* the URDF robot of robot.h (cube, sphere, chip, wheel and 10 g of cameras on top of the sphere:
+ * Jxx, Jyy ~0.0374, +39 % over the cube + sphere default) as the plant */
+START_TEST(urdf_robot_plant)
+{
+    const double *qs[2] = {Q11, Q12}, *ws[2] = {W11, W12};
+    amigo_robot_params rp = amigo_robot_params_default();
+    for (int f = 0; f < 2; ++f) {
+        amigo_attsim_params p = amigo_attsim_params_default();
+        p.t_end_s = 8000.0;
+        memcpy(p.body.J_B_kgm2, rp.J_B_kgm2, sizeof p.body.J_B_kgm2);
+        amigo_attsim_result r;
+        ck_assert_int_eq(amigo_attsim_run(&p, qs[f], ws[f], NULL, NULL, NULL, NULL, &r), AMIGO_OK);
+        double tb = bound_of(&p, qs[f], ws[f]);
+        printf("Figure %d, URDF robot inertia (%.4f %.4f %.4f): settle %.1f s (bound %.1f s, ratio %.2f), "
+               "propellant %.3e kg\n", 11 + f, rp.J_B_kgm2[0], rp.J_B_kgm2[4], rp.J_B_kgm2[8], r.settle_s, tb,
+               r.settle_s / tb, r.propellant_kg);
+        ck_assert(r.settled);
+        ck_assert(r.settle_s <= 2.0 * tb);
+    }
 }
 END_TEST
 
@@ -338,6 +362,7 @@ int main(void)
     tcase_add_test(tc, figure_11_settles_within_2x_bound);
     tcase_add_test(tc, figure_12_settles_within_2x_bound);
     tcase_add_test(tc, robust_to_inertia_error);
+    tcase_add_test(tc, urdf_robot_plant);
     tcase_add_test(tc, robust_to_one_nozzle_stuck_closed);
     tcase_add_test(tc, rejects_srp_and_gravity_gradient);
     tcase_add_test(tc, rest_at_target_stays_without_propellant);
