@@ -33,15 +33,24 @@ function(amigo_add_unit_tests pkg core dir)
   endforeach()
 endfunction()
 
-# One command-line program amigo_<stem> per src/tools/<stem>.c (stems beginning with '_' are
-# shared helpers compiled into every tool of the package).
+# One command-line program amigo_<stem> per src/tools/<stem>.c. Stems beginning with '_' are shared
+# helpers of the package's tools: compiled into every tool of that package, never a tool themselves.
+# Every tool also links amigo_dynamics_toolsupport (src/amigo_dynamics/src/tools/support: the
+# command-line support all packages' tools share, amigo_tool.h), defined in amigo_dynamics/cmake/core.cmake.
 function(amigo_add_tools pkg core dir)
   file(GLOB _tools CONFIGURE_DEPENDS "${dir}/*.c")
+  file(GLOB _helpers CONFIGURE_DEPENDS "${dir}/_*.c")
+  if(_helpers)
+    list(REMOVE_ITEM _tools ${_helpers})
+  endif()
   foreach(_t ${_tools})
     get_filename_component(_name "${_t}" NAME_WE)
-    add_executable(amigo_${_name} "${_t}")
+    add_executable(amigo_${_name} "${_t}" ${_helpers})
     amigo_core_options(amigo_${_name})
     target_link_libraries(amigo_${_name} PRIVATE ${core})
+    if(TARGET amigo_dynamics_toolsupport)
+      target_link_libraries(amigo_${_name} PRIVATE amigo_dynamics_toolsupport)
+    endif()
     set_target_properties(amigo_${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
   endforeach()
 endfunction()

@@ -26,5 +26,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties("${AMIGO_DYNAMICS_DIR}/src/core/polygrav_avx2.c" PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 endif()
 
+# Command-line support shared by the tools of every package (amigo_tool.h; prints, so not in the core).
+file(GLOB AMIGO_DYNAMICS_TOOLSUPPORT_SRC CONFIGURE_DEPENDS "${AMIGO_DYNAMICS_DIR}/src/tools/support/*.c")
+add_library(amigo_dynamics_toolsupport STATIC ${AMIGO_DYNAMICS_TOOLSUPPORT_SRC})
+amigo_core_options(amigo_dynamics_toolsupport)
+target_include_directories(amigo_dynamics_toolsupport PUBLIC "${AMIGO_DYNAMICS_DIR}/src/tools/support")
+target_link_libraries(amigo_dynamics_toolsupport PUBLIC amigo_dynamics_core)
+
 amigo_add_unit_tests(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/test/unit")
 amigo_add_tools(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/src/tools")
+

@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/contact.h"
@@ -13,6 +12,7 @@
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
+#include "amigo_tool.h"
 
 static void usage(FILE *f)
 {
@@ -23,13 +23,6 @@ static void usage(FILE *f)
             "  contact evaluation (contact.h) of the AMIGO robot on and above the surface.\n"
             "  default shape: %s/shapes/itokawa_gaskell_q64_24578v_49152f_km_clean.obj (km, one-based)\n",
             AMIGO_DATA_DIR);
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static double urand(uint64_t *s)
@@ -114,10 +107,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "amigo_bench_surface: cannot load %s: %s (%s)\n", path, amigo_status_str(st), eb.msg);
         return 1;
     }
-    double t0 = now_s();
+    double t0 = amigo_tool_wall_s();
     amigo_bvh *b = NULL;
     st = amigo_bvh_create(&s, &b);
-    double t_build = now_s() - t0;
+    double t_build = amigo_tool_wall_s() - t0;
     if (st != AMIGO_OK) {
         fprintf(stderr, "amigo_bvh_create: %s\n", amigo_status_str(st));
         amigo_shape_free(&s);
@@ -152,15 +145,17 @@ int main(int argc, char **argv)
         amigo_v3_normalize(d);
     }
     double sum = 0.0;
-    t0 = now_s();
+    double c0 = amigo_tool_thread_cpu_s();
+    t0 = amigo_tool_wall_s();
     for (long i = 0; i < n; ++i) {
         amigo_surface_point sp;
         amigo_surface_closest(b, &pts[3 * i], &sp);
         sum += sp.signed_distance_m;
     }
-    double t_closest = (now_s() - t0) / (double)n;
+    double t_closest = (amigo_tool_wall_s() - t0) / (double)n;
+    double c_closest = (amigo_tool_thread_cpu_s() - c0) / (double)n;
     /* near-surface only (kinds 0, 1) */
-    t0 = now_s();
+    t0 = amigo_tool_wall_s();
     long nn = 0;
     for (long i = 0; i < n; ++i) {
         if (i % 4 >= 2) continue;
@@ -169,31 +164,31 @@ int main(int argc, char **argv)
         sum += sp.signed_distance_m;
         ++nn;
     }
-    double t_near = (now_s() - t0) / (double)nn;
+    double t_near = (amigo_tool_wall_s() - t0) / (double)nn;
     int hits = 0;
-    t0 = now_s();
+    t0 = amigo_tool_wall_s();
     for (long i = 0; i < n; ++i) {
         int hit = 0;
         double t;
         amigo_surface_raycast(b, &pts[3 * i], &dirs[3 * i], INFINITY, &hit, &t, NULL);
         hits += hit;
     }
-    double t_ray = (now_s() - t0) / (double)n;
+    double t_ray = (amigo_tool_wall_s() - t0) / (double)n;
     int ins = 0;
-    t0 = now_s();
+    t0 = amigo_tool_wall_s();
     for (long i = 0; i < n; ++i) {
         int in = 0;
         amigo_surface_inside(b, &pts[3 * i], &in);
         ins += in;
     }
-    double t_inside = (now_s() - t0) / (double)n;
+    double t_inside = (amigo_tool_wall_s() - t0) / (double)n;
     /* brute force on a few points, and agreement */
     long nb = n < 200 ? n : 200;
     double maxdiff = 0.0;
-    t0 = now_s();
+    t0 = amigo_tool_wall_s();
     double bsum = 0.0;
     for (long i = 0; i < nb; ++i) bsum += brute(&s, &pts[3 * i]);
-    double t_brute = (now_s() - t0) / (double)nb;
+    double t_brute = (amigo_tool_wall_s() - t0) / (double)nb;
     for (long i = 0; i < nb; ++i) {
         amigo_surface_point sp;
         amigo_surface_closest(b, &pts[3 * i], &sp);
@@ -201,6 +196,7 @@ int main(int argc, char **argv)
     }
     printf("queries on %ld points (%d%% inside, %d%% of rays hit):\n", n, (int)(100.0 * ins / n), (int)(100.0 * hits / n));
     printf("  closest/signed distance: %8.3f us per query (near-surface points: %.3f us)\n", 1e6 * t_closest, 1e6 * t_near);
+    printf("  closest, thread CPU time: %7.3f us per query (robust on a loaded machine)\n", 1e6 * c_closest);
     printf("  raycast (unbounded):     %8.3f us per query\n", 1e6 * t_ray);
     printf("  inside:                  %8.3f us per query\n", 1e6 * t_inside);
     printf("  brute force closest:     %8.3f us per query (%ld points), speed-up %.0fx\n", 1e6 * t_brute, nb,
@@ -225,14 +221,14 @@ int main(int argc, char **argv)
             memcpy(pose.q_AB, q_AS, sizeof q_AS);
             amigo_v3_axpy(pose.r_BO_A_m, sp.p_PO_A_m, 0.0876290517099 - 1e-4, sp.n_A);
             amigo_contact_output co;
-            t0 = now_s();
+            t0 = amigo_tool_wall_s();
             for (long k = 0; k < reps; ++k) amigo_contact_eval(&rp.contact, &rp.contact_shape, b, &pose, (const double(*)[3])s_spring, &co);
-            t_on += now_s() - t0;
+            t_on += amigo_tool_wall_s() - t0;
             n_active += co.n_active;
             amigo_v3_axpy(pose.r_BO_A_m, sp.p_PO_A_m, 10.0, sp.n_A);
-            t0 = now_s();
+            t0 = amigo_tool_wall_s();
             for (long k = 0; k < reps; ++k) amigo_contact_eval(&rp.contact, &rp.contact_shape, b, &pose, (const double(*)[3])s_spring, &co);
-            t_fly += now_s() - t0;
+            t_fly += amigo_tool_wall_s() - t0;
         }
         printf("contact (AMIGO robot, %ld sites):\n", n_sites);
         printf("  on the surface (%.1f points active on average): %8.3f us per evaluation\n",

@@ -23,6 +23,7 @@
 #include "amigo_dynamics/polygrav.h"
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/vec.h"
+#include "amigo_tool.h"
 
 static void usage(FILE *f)
 {
@@ -48,35 +49,7 @@ static void usage(FILE *f)
             "  --help             this text\n"
             "named bodies:\n",
             amigo_body_data_dir());
-    for (size_t i = 0; i < amigo_body_count(); ++i) {
-        const amigo_body_info *b = amigo_body_at(i);
-        fprintf(f, "  %-14s GM %.12g m^3/s^2, period %.6g h, %s\n", b->name, b->gm_m3s2, b->period_s / 3600.0, b->shape_file);
-    }
-}
-
-static int parse_num(const char *s, double *x)
-{
-    char *end = NULL;
-    errno = 0;
-    double d = strtod(s, &end);
-    if (end == s || *end != '\0' || errno != 0 || !isfinite(d)) return -1;
-    *x = d;
-    return 0;
-}
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-/** CPU time of the calling thread (immune to time-slicing on a loaded machine). */
-static double cpu_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+    amigo_tool_list_bodies(f);
 }
 
 /** Strip trailing CR/LF and surrounding blanks in place. */
@@ -183,13 +156,17 @@ static double *bench_points(const amigo_shape *s, const double com[3], size_t n)
 
 int main(int argc, char **argv)
 {
-    const char *shape_arg = NULL, *points = NULL, *data_dir = NULL, *units_arg = NULL, *kernel_arg = "auto";
-    int zero_based = 0, flip = 0, bench = 0, threads = 0;
-    double gm = 0.0, rho = 0.0;
-    int have_gm = 0, have_rho = 0;
+    static const char prog[] = "amigo_gravity";
+    const char *points = NULL, *kernel_arg = "auto";
+    int bench = 0, threads = 0;
+    amigo_tool_body_opts bo = amigo_tool_body_opts_init();
+    const unsigned accept = AMIGO_TOOL_OPT_SHAPE | AMIGO_TOOL_OPT_FLIP | AMIGO_TOOL_OPT_GM | AMIGO_TOOL_OPT_DENSITY;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         int has_val = i + 1 < argc;
+        int used = amigo_tool_body_arg(prog, argc, argv, &i, accept, &bo);
+        if (used < 0) return 2;
+        if (used > 0) continue;
 #define NEED_VAL                                                                 \
     do {                                                                         \
         if (!has_val) {                                                          \
@@ -200,34 +177,6 @@ int main(int argc, char **argv)
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
             return 0;
-        } else if (strcmp(a, "--shape") == 0) {
-            NEED_VAL;
-            shape_arg = argv[++i];
-        } else if (strcmp(a, "--units") == 0) {
-            NEED_VAL;
-            units_arg = argv[++i];
-            if (strcmp(units_arg, "km") != 0 && strcmp(units_arg, "m") != 0) {
-                fprintf(stderr, "amigo_gravity: --units must be km or m, got '%s'\n", units_arg);
-                return 2;
-            }
-        } else if (strcmp(a, "--zero-based") == 0) {
-            zero_based = 1;
-        } else if (strcmp(a, "--flip-inward") == 0) {
-            flip = 1;
-        } else if (strcmp(a, "--gm") == 0) {
-            NEED_VAL;
-            if (parse_num(argv[++i], &gm) || !(gm > 0.0)) {
-                fprintf(stderr, "amigo_gravity: --gm must be a positive number [m^3/s^2], got '%s'\n", argv[i]);
-                return 2;
-            }
-            have_gm = 1;
-        } else if (strcmp(a, "--density") == 0) {
-            NEED_VAL;
-            if (parse_num(argv[++i], &rho) || !(rho > 0.0)) {
-                fprintf(stderr, "amigo_gravity: --density must be a positive number [kg/m^3], got '%s'\n", argv[i]);
-                return 2;
-            }
-            have_rho = 1;
         } else if (strcmp(a, "--points") == 0) {
             NEED_VAL;
             points = argv[++i];
@@ -243,26 +192,19 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--threads") == 0) {
             NEED_VAL;
             double t;
-            if (parse_num(argv[++i], &t) || t < 0 || t > 256 || t != floor(t)) {
+            if (amigo_tool_parse_double(argv[++i], &t) || t < 0 || t > 256 || t != floor(t)) {
                 fprintf(stderr, "amigo_gravity: --threads must be an integer 0..256, got '%s'\n", argv[i]);
                 return 2;
             }
             threads = (int)t;
-        } else if (strcmp(a, "--data-dir") == 0) {
-            NEED_VAL;
-            data_dir = argv[++i];
         } else {
             fprintf(stderr, "amigo_gravity: unknown argument '%s' (see --help)\n", a);
             return 2;
         }
 #undef NEED_VAL
     }
-    if (shape_arg == NULL) {
+    if (bo.shape == NULL) {
         fprintf(stderr, "amigo_gravity: --shape NAME|FILE is required (see --help)\n");
-        return 2;
-    }
-    if (have_gm && have_rho) {
-        fprintf(stderr, "amigo_gravity: give --gm or --density, not both\n");
         return 2;
     }
     if (!bench && points == NULL) {
@@ -270,73 +212,33 @@ int main(int argc, char **argv)
         return 2;
     }
 
-    /* shape */
-    const amigo_body_info *body = amigo_body_find(shape_arg);
-    amigo_shape shape;
-    amigo_errbuf eb = { { 0 } };
+    /* shape and density */
+    amigo_tool_body body;
+    amigo_tool_load_result lr = amigo_tool_body_load(prog, &bo, &body);
+    if (lr != AMIGO_TOOL_LOADED) return lr == AMIGO_TOOL_BAD_ARGS ? 2 : 1;
+    amigo_shape shape = body.shape;
+    double rho;
+    if (bench && isnan(body.gm_m3s2) && isnan(bo.density_kgm3)) {
+        rho = 2000.0;
+        fprintf(stderr, "amigo_gravity: no --gm/--density: benchmark at 2000 kg/m^3\n");
+    } else if (amigo_tool_body_density(prog, &bo, &body, &rho) != 0) {
+        amigo_tool_body_free(&body);
+        return isnan(body.gm_m3s2) ? 2 : 1;
+    }
     amigo_status st;
-    if (body != NULL) {
-        if (units_arg != NULL || zero_based) {
-            fprintf(stderr, "amigo_gravity: --units/--zero-based apply to shape files; body '%s' has its own (%s, %s)\n",
-                    body->name, body->units == AMIGO_SHAPE_UNITS_KM ? "km" : "m", body->zero_based ? "zero-based" : "one-based");
-            return 2;
-        }
-        st = amigo_body_load_shape(body, data_dir, &shape, &eb);
-    } else {
-        FILE *probe = fopen(shape_arg, "r");
-        if (probe == NULL) {
-            fprintf(stderr, "amigo_gravity: '%s' is neither a named body nor a readable file (%s); bodies:", shape_arg,
-                    strerror(errno));
-            for (size_t i = 0; i < amigo_body_count(); ++i) fprintf(stderr, " %s", amigo_body_at(i)->name);
-            fprintf(stderr, "\n");
-            return 1;
-        }
-        fclose(probe);
-        amigo_shape_load_opts o = amigo_shape_load_opts_default();
-        o.units = (units_arg && strcmp(units_arg, "m") == 0) ? AMIGO_SHAPE_UNITS_M : AMIGO_SHAPE_UNITS_KM;
-        o.zero_based = zero_based;
-        o.flip_inward = flip;
-        st = amigo_shape_load(shape_arg, &o, &shape, &eb);
-    }
-    if (st < 0) {
-        fprintf(stderr, "amigo_gravity: %s (%s)\n", eb.msg, amigo_status_str(st));
-        return 1;
-    }
-    if (st == AMIGO_INFO_FLIPPED) fprintf(stderr, "amigo_gravity: note: inward-wound mesh flipped\n");
-
-    /* density */
-    if (!have_gm && !have_rho) {
-        if (body != NULL) {
-            gm = body->gm_m3s2;
-            have_gm = 1;
-        } else if (bench) {
-            rho = 2000.0;
-            have_rho = 1;
-            fprintf(stderr, "amigo_gravity: no --gm/--density: benchmark at 2000 kg/m^3\n");
-        } else {
-            fprintf(stderr, "amigo_gravity: a shape file needs --gm GM or --density RHO\n");
-            amigo_shape_free(&shape);
-            return 2;
-        }
-    }
-    if (have_gm && amigo_polygrav_density_for_gm(&shape, gm, &rho) != AMIGO_OK) {
-        fprintf(stderr, "amigo_gravity: cannot derive a density from GM %g\n", gm);
-        amigo_shape_free(&shape);
-        return 1;
-    }
     amigo_polygrav_opts po = amigo_polygrav_opts_default();
     po.kernel = strcmp(kernel_arg, "scalar") == 0 ? AMIGO_POLYGRAV_KERNEL_SCALAR : AMIGO_POLYGRAV_KERNEL_AUTO;
     amigo_polygrav *g = NULL;
     st = amigo_polygrav_create_ex(&shape, rho, &po, &g);
     if (st != AMIGO_OK) {
         fprintf(stderr, "amigo_gravity: cannot build the gravity model: %s\n", amigo_status_str(st));
-        amigo_shape_free(&shape);
+        amigo_tool_body_free(&body);
         return 1;
     }
     double com[3];
     amigo_polygrav_com(g, com);
     fprintf(stderr, "amigo_gravity: %s: %zu vertices, %zu faces, volume %.9g m^3, density %.9g kg/m^3, GM %.9g m^3/s^2, "
-            "CoM (%.6g, %.6g, %.6g) m from the file origin, kernel %s\n", body ? body->name : shape_arg, shape.n_vertices,
+            "CoM (%.6g, %.6g, %.6g) m from the file origin, kernel %s\n", body.name, shape.n_vertices,
             shape.n_faces, amigo_polygrav_volume(g), rho, amigo_polygrav_gm(g), com[0], com[1], com[2],
             amigo_polygrav_kernel_name(g));
 
@@ -351,13 +253,13 @@ int main(int argc, char **argv)
         } else {
             amigo_polygrav_eval_batch(g, 8, P, out, 1); /* warm-up (workspace pages, caches) */
             double nf = (double)shape.n_faces;
-            double c0 = cpu_s();
-            double t0 = now_s();
+            double c0 = amigo_tool_thread_cpu_s();
+            double t0 = amigo_tool_wall_s();
             amigo_polygrav_eval_batch(g, n, P, out, 1);
-            double t1 = now_s();
-            double c1 = cpu_s();
+            double t1 = amigo_tool_wall_s();
+            double c1 = amigo_tool_thread_cpu_s();
             amigo_polygrav_eval_batch(g, n, P, out, threads);
-            double t2 = now_s();
+            double t2 = amigo_tool_wall_s();
             double ns1 = (t1 - t0) * 1e9 / ((double)n * nf), nsa = (t2 - t1) * 1e9 / ((double)n * nf);
             double chk = 0.0;
             for (size_t i = 0; i < n; ++i) chk += out[i].U_m2ps2;
@@ -401,6 +303,6 @@ int main(int argc, char **argv)
         free(P);
     }
     amigo_polygrav_destroy(g);
-    amigo_shape_free(&shape);
+    amigo_tool_body_free(&body);
     return rc;
 }

@@ -14,6 +14,7 @@
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
+#include "amigo_tool.h"
 
 
 static void usage(FILE *f)
@@ -31,7 +32,7 @@ static void usage(FILE *f)
             "dt-out from t = 0 and a last row at t-end. jacobi = 1/2|v|^2 - 1/2|w x (r - r_com)|^2 - U.\n"
             "\n"
             "  --shape NAME|FILE   a shape file (OBJ, PDS v/f .tab, or \"nv nf\" format), or a named body%s\n"
-            "  --units km|m        unit of the file's coordinates (default km; a named body brings its own)\n"
+            "  --units km|m        unit of the file's coordinates (default km; shape files only: a named body brings its own)\n"
             "  --zero-based        face indices in the file start at 0 (default 1)\n"
             "  --gm GM             [m^3/s^2] gravitational parameter (sets the density GM / (G V)), or\n"
             "  --density RHO       [kg/m^3] bulk density; a named body brings its GM unless one is given\n"
@@ -47,10 +48,7 @@ static void usage(FILE *f)
             "Exit status: 0 ok, 2 bad arguments, 1 failure while loading or propagating.\n",
             " (list below)", amigo_body_data_dir());
     fprintf(f, "\nNamed bodies (GM, spin period):\n");
-    for (size_t i = 0; i < amigo_body_count(); ++i) {
-        const amigo_body_info *b = amigo_body_at(i);
-        fprintf(f, "  %-14s GM %.12g m^3/s^2, P %.7g h, %s\n", b->name, b->gm_m3s2, b->period_s / 3600.0, b->shape_file);
-    }
+    amigo_tool_list_bodies(f);
 }
 
 static int bad(const char *fmt, const char *arg)
@@ -61,49 +59,19 @@ static int bad(const char *fmt, const char *arg)
     return 2;
 }
 
-static int parse_double(const char *s, double *out)
-{
-    if (s == NULL || *s == '\0') return -1;
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno != 0 || end == s || *end != '\0' || !isfinite(v)) return -1;
-    *out = v;
-    return 0;
-}
-
-static int parse_state(const char *s, double y[6])
-{
-    char buf[512];
-    if (s == NULL || strlen(s) >= sizeof buf) return -1;
-    strcpy(buf, s);
-    int k = 0;
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (k >= 6 || parse_double(tok, &y[k]) != 0) return -1;
-        ++k;
-    }
-    return k == 6 ? 0 : -1;
-}
-
 static amigo_status altitude_cb(const void *ctx, const double r[3], double *h)
 {
     return amigo_surface_signed_distance((const amigo_bvh *)ctx, r, h);
 }
 
-static int file_exists(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f == NULL) return 0;
-    fclose(f);
-    return 1;
-}
-
 int main(int argc, char **argv)
 {
-    const char *shape = NULL, *units = NULL, *state = NULL, *method = "adams", *data_dir = NULL;
-    double gm = NAN, density = NAN, period_h = NAN, t_end = NAN, dt_out = NAN, rtol = 1e-10, atol = 1e-10, h_rk4 = 1.0;
-    int zero_based = -1, stop_on_impact = 0;
+    static const char prog[] = "amigo propagate";
+    const char *state = NULL, *method = "adams";
+    double t_end = NAN, dt_out = NAN, rtol = 1e-10, atol = 1e-10, h_rk4 = 1.0;
+    int stop_on_impact = 0;
+    amigo_tool_body_opts bo = amigo_tool_body_opts_init();
+    const unsigned accept = AMIGO_TOOL_OPT_SHAPE | AMIGO_TOOL_OPT_GM | AMIGO_TOOL_OPT_DENSITY | AMIGO_TOOL_OPT_PERIOD;
 
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -111,39 +79,31 @@ int main(int argc, char **argv)
             usage(stdout);
             return 0;
         }
-        if (strcmp(a, "--zero-based") == 0) { zero_based = 1; continue; }
+        int used = amigo_tool_body_arg(prog, argc, argv, &i, accept, &bo);
+        if (used < 0) return 2;
+        if (used > 0) continue;
         if (strcmp(a, "--stop-on-impact") == 0) { stop_on_impact = 1; continue; }
         if (i + 1 >= argc) return bad("option %s needs a value", a);
         const char *v = argv[++i];
         double *dst = NULL;
-        if (strcmp(a, "--shape") == 0) shape = v;
-        else if (strcmp(a, "--units") == 0) units = v;
-        else if (strcmp(a, "--state") == 0) state = v;
+        if (strcmp(a, "--state") == 0) state = v;
         else if (strcmp(a, "--method") == 0) method = v;
-        else if (strcmp(a, "--data-dir") == 0) data_dir = v;
-        else if (strcmp(a, "--gm") == 0) dst = &gm;
-        else if (strcmp(a, "--density") == 0) dst = &density;
-        else if (strcmp(a, "--period-h") == 0) dst = &period_h;
         else if (strcmp(a, "--t-end") == 0) dst = &t_end;
         else if (strcmp(a, "--dt-out") == 0) dst = &dt_out;
         else if (strcmp(a, "--rtol") == 0) dst = &rtol;
         else if (strcmp(a, "--atol") == 0) dst = &atol;
         else if (strcmp(a, "--h") == 0) dst = &h_rk4;
         else return bad("unknown option '%s'", a);
-        if (dst && parse_double(v, dst) != 0) {
+        if (dst && amigo_tool_parse_double(v, dst) != 0) {
             fprintf(stderr, "amigo propagate: %s: '%s' is not a finite number (see --help)\n", a, v);
             return 2;
         }
     }
 
-    if (shape == NULL) return bad("%s", "--shape is required");
-    if (!isnan(gm) && !isnan(density)) return bad("%s", "give either --gm or --density, not both");
-    if (!isnan(gm) && !(gm > 0.0)) return bad("%s", "--gm must be > 0");
-    if (!isnan(density) && !(density > 0.0)) return bad("%s", "--density must be > 0");
-    if (!isnan(period_h) && !(period_h > 0.0)) return bad("%s", "--period-h must be > 0");
+    if (bo.shape == NULL) return bad("%s", "--shape is required");
     if (state == NULL) return bad("%s", "--state x,y,z,vx,vy,vz is required");
     double y0[6];
-    if (parse_state(state, y0) != 0) return bad("--state '%s' must be six comma-separated finite numbers", state);
+    if (amigo_tool_parse_vec(state, 6, y0) != 0) return bad("--state '%s' must be six comma-separated finite numbers", state);
     if (isnan(t_end) || !(t_end > 0.0)) return bad("%s", "--t-end S is required and must be > 0");
     if (isnan(dt_out) || !(dt_out > 0.0)) return bad("%s", "--dt-out S is required and must be > 0");
     if (t_end / dt_out > 1e8) return bad("%s", "--t-end / --dt-out exceeds 1e8 rows");
@@ -156,47 +116,21 @@ int main(int argc, char **argv)
     else return bad("--method '%s' must be adams, bdf or rk4", method);
     if (!(h_rk4 > 0.0)) return bad("%s", "--h must be > 0");
 
-    amigo_shape_load_opts lo = amigo_shape_load_opts_default();
-    char path[4096];
-    const char *file = shape;
-    if (!file_exists(shape)) {
-        const amigo_body_info *b = amigo_body_find(shape);
-        if (b == NULL) {
-            fprintf(stderr, "amigo propagate: --shape '%s' is neither a readable file nor a known body (see --help)\n",
-                    shape);
-            return 2;
-        }
-        if (amigo_body_shape_path(b, data_dir, path, sizeof path) != AMIGO_OK) return bad("%s", "data path too long");
-        file = path;
-        lo.units = b->units;
-        lo.zero_based = b->zero_based;
-        if (isnan(gm) && isnan(density)) gm = b->gm_m3s2;
-        if (isnan(period_h)) period_h = b->period_s / 3600.0;
+    amigo_tool_body body;
+    amigo_tool_load_result lr = amigo_tool_body_load(prog, &bo, &body);
+    if (lr != AMIGO_TOOL_LOADED) return lr == AMIGO_TOOL_BAD_ARGS ? 2 : 1;
+    amigo_shape s = body.shape;
+    double density, period_h = body.period_h;
+    if (isnan(period_h)) {
+        amigo_tool_body_free(&body);
+        return bad("%s", "--period-h P is required");
     }
-    if (units != NULL) {
-        if (strcmp(units, "km") == 0) lo.units = AMIGO_SHAPE_UNITS_KM;
-        else if (strcmp(units, "m") == 0) lo.units = AMIGO_SHAPE_UNITS_M;
-        else return bad("--units '%s' must be km or m", units);
+    if (amigo_tool_body_density(prog, &bo, &body, &density) != 0) {
+        int rc0 = isnan(body.gm_m3s2) ? 2 : 1;
+        amigo_tool_body_free(&body);
+        return rc0;
     }
-    if (zero_based == 1) lo.zero_based = 1;
-    if (isnan(gm) && isnan(density)) return bad("%s", "give --gm GM or --density RHO");
-    if (isnan(period_h)) return bad("%s", "--period-h P is required");
-
-    amigo_shape s;
-    amigo_errbuf eb = {{0}};
-    amigo_status st = amigo_shape_load(file, &lo, &s, &eb);
-    if (st < 0) {
-        fprintf(stderr, "amigo propagate: cannot load shape: %s (%s)\n", eb.msg[0] ? eb.msg : file, amigo_status_str(st));
-        return 1;
-    }
-    if (isnan(density)) {
-        st = amigo_polygrav_density_for_gm(&s, gm, &density);
-        if (st < 0) {
-            fprintf(stderr, "amigo propagate: density for GM %g: %s\n", gm, amigo_status_str(st));
-            amigo_shape_free(&s);
-            return 1;
-        }
-    }
+    amigo_status st;
     amigo_shape_massprops mp;
     amigo_polygrav *g = NULL;
     amigo_bvh *bvh = NULL;
@@ -280,6 +214,6 @@ int main(int argc, char **argv)
 done:
     amigo_bvh_destroy(bvh);
     amigo_polygrav_destroy(g);
-    amigo_shape_free(&s);
+    amigo_tool_body_free(&body);
     return rc;
 }

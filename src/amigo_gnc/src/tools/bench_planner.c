@@ -6,24 +6,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "amigo_dynamics/bodies.h"
 #include "amigo_gnc/planner.h"
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double cpu_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "amigo_tool.h"
 
 static void leg_line(const amigo_planner_hop *h)
 {
@@ -69,9 +55,9 @@ int main(int argc, char **argv)
         amigo_bvh_create(&s, &bvh) < 0)
         return 1;
     pp.period_s = b->period_s;
-    double t0 = now_s();
+    double t0 = amigo_tool_wall_s();
     amigo_status st = amigo_planner_create(&pp, g, bvh, &pl);
-    double t_create = now_s() - t0;
+    double t_create = amigo_tool_wall_s() - t0;
     if (st < 0) {
         fprintf(stderr, "planner create: %s\n", amigo_status_str(st));
         return 1;
@@ -90,12 +76,12 @@ int main(int argc, char **argv)
         memcpy(a, hop6, sizeof a);
         memcpy(c, hop6 + 3, sizeof c);
     }
-    double best = INFINITY, sum = 0.0, c0 = cpu_s();
+    double best = INFINITY, sum = 0.0, c0 = amigo_tool_process_cpu_s();
     amigo_planner_hop h;
     for (int r = 0; r < reps; ++r) {
-        t0 = now_s();
+        t0 = amigo_tool_wall_s();
         st = amigo_planner_hop_plan(pl, a, c, 0.0, &h);
-        double dt = now_s() - t0;
+        double dt = amigo_tool_wall_s() - t0;
         if (st < 0) {
             fprintf(stderr, "single hop: %s\n", amigo_status_str(st));
             return 1;
@@ -104,7 +90,7 @@ int main(int argc, char **argv)
         sum += dt;
     }
     printf("single hop (least-propellant tof), %d runs: wall best %.3f s, mean %.3f s; CPU mean %.3f s\n", reps, best,
-           sum / reps, (cpu_s() - c0) / reps);
+           sum / reps, (amigo_tool_process_cpu_s() - c0) / reps);
     leg_line(&h);
     /* 3-waypoint route (Figure 9 has two; here three), legs <= 150 m */
     double pts[15] = {-60.0, 0.0, 200.0, -20.0, -10.0, 200.0, 20.0, 0.0, 200.0, 60.0, 5.0, 200.0, 100.0, 0.0, 200.0};
@@ -117,11 +103,11 @@ int main(int argc, char **argv)
     int failed = -1;
     best = INFINITY;
     sum = 0.0;
-    c0 = cpu_s();
+    c0 = amigo_tool_process_cpu_s();
     for (int r = 0; r < reps; ++r) {
-        t0 = now_s();
+        t0 = amigo_tool_wall_s();
         st = amigo_planner_route(pl, 5, pts, 0.0, NULL, 32, legs, &nl, &failed);
-        double dt = now_s() - t0;
+        double dt = amigo_tool_wall_s() - t0;
         if (st < 0) {
             fprintf(stderr, "route: leg %d: %s\n", failed, amigo_status_str(st));
             return 1;
@@ -130,7 +116,7 @@ int main(int argc, char **argv)
         sum += dt;
     }
     printf("3-waypoint route (%zu hops), %d runs: wall best %.3f s, mean %.3f s; CPU mean %.3f s\n", nl, reps, best,
-           sum / reps, (cpu_s() - c0) / reps);
+           sum / reps, (amigo_tool_process_cpu_s() - c0) / reps);
     for (size_t k = 0; k < nl; ++k) leg_line(&legs[k]);
     amigo_planner_destroy(pl);
     amigo_bvh_destroy(bvh);

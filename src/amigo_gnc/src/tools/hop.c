@@ -3,8 +3,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <time.h>
 
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/bvh.h"
@@ -12,6 +10,7 @@
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/planner.h"
+#include "amigo_tool.h"
 
 #define MAX_POINTS 64
 #define MAX_LEGS 256
@@ -68,35 +67,6 @@ static int bad(const char *msg, const char *arg)
     return 2;
 }
 
-static int parse3(const char *s, double v[3])
-{
-    char *end;
-    for (int i = 0; i < 3; ++i) {
-        v[i] = strtod(s, &end);
-        if (end == s || !isfinite(v[i])) return -1;
-        s = end;
-        if (i < 2) {
-            if (*s != ',') return -1;
-            ++s;
-        }
-    }
-    return *s == '\0' ? 0 : -1;
-}
-
-static int parse1(const char *s, double *v)
-{
-    char *end;
-    *v = strtod(s, &end);
-    return (end == s || *end != '\0' || !isfinite(*v)) ? -1 : 0;
-}
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static void pv(const char *k, const double v[3], const char *sep)
 {
     printf("\"%s\":[%.9g,%.9g,%.9g]%s", k, v[0], v[1], v[2], sep);
@@ -115,37 +85,36 @@ static const char *why(amigo_status st)
 
 int main(int argc, char **argv)
 {
-    const char *shape = NULL, *units = NULL, *data_dir = NULL;
-    int zero_based = 0, have_from = 0, have_to = 0, n_via = 0, n_trade = 0, n_path = 0;
-    double gm = NAN, period_h = NAN, tof = 0.0, from[3], to[3], via[MAX_POINTS][3];
+    static const char prog[] = "amigo hop";
+    int have_from = 0, have_to = 0, n_via = 0, n_trade = 0, n_path = 0;
+    double tof = 0.0, from[3], to[3], via[MAX_POINTS][3];
     amigo_planner_params pp = amigo_planner_params_default();
+    amigo_tool_body_opts bo = amigo_tool_body_opts_init();
+    const unsigned accept = AMIGO_TOOL_OPT_SHAPE | AMIGO_TOOL_OPT_GM | AMIGO_TOOL_OPT_PERIOD;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
             return 0;
         }
-        if (strcmp(a, "--zero-based") == 0) { zero_based = 1; continue; }
+        int used = amigo_tool_body_arg(prog, argc, argv, &i, accept, &bo);
+        if (used < 0) return 2;
+        if (used > 0) continue;
         if (strcmp(a, "--exact") == 0) { pp.fast = 0; continue; }
         if (strcmp(a, "--no-verify") == 0) { pp.verify = 0; continue; }
         if (strcmp(a, "--jacobi-guard") == 0) { pp.jacobi_guard = 1; continue; }
         if (i + 1 >= argc) return bad("missing value after", a);
         const char *v = argv[++i];
         double x;
-        if (strcmp(a, "--shape") == 0) shape = v;
-        else if (strcmp(a, "--units") == 0) units = v;
-        else if (strcmp(a, "--data-dir") == 0) data_dir = v;
-        else if (strcmp(a, "--from") == 0) { if (parse3(v, from)) return bad("--from needs x,y,z", v); have_from = 1; }
-        else if (strcmp(a, "--to") == 0) { if (parse3(v, to)) return bad("--to needs x,y,z", v); have_to = 1; }
+        if (strcmp(a, "--from") == 0) { if (amigo_tool_parse_vec(v, 3, from)) return bad("--from needs x,y,z", v); have_from = 1; }
+        else if (strcmp(a, "--to") == 0) { if (amigo_tool_parse_vec(v, 3, to)) return bad("--to needs x,y,z", v); have_to = 1; }
         else if (strcmp(a, "--via") == 0) {
             if (n_via >= MAX_POINTS - 2) return bad("too many --via points", NULL);
-            if (parse3(v, via[n_via])) return bad("--via needs x,y,z", v);
+            if (amigo_tool_parse_vec(v, 3, via[n_via])) return bad("--via needs x,y,z", v);
             ++n_via;
         } else {
-            if (parse1(v, &x)) return bad("not a finite number", v);
-            if (strcmp(a, "--gm") == 0) gm = x;
-            else if (strcmp(a, "--period-h") == 0) period_h = x;
-            else if (strcmp(a, "--tof") == 0) tof = x;
+            if (amigo_tool_parse_double(v, &x)) return bad("not a finite number", v);
+            if (strcmp(a, "--tof") == 0) tof = x;
             else if (strcmp(a, "--path") == 0) {
                 if (!(x >= 2.0 && x <= 100000.0) || x != floor(x)) return bad("--path needs an integer in [2, 100000]", v);
                 n_path = (int)x;
@@ -162,47 +131,25 @@ int main(int argc, char **argv)
             else return bad("unknown option", a);
         }
     }
-    if (shape == NULL) return bad("--shape is required", NULL);
+    if (bo.shape == NULL) return bad("--shape is required", NULL);
     if (!have_from || !have_to) return bad("--from and --to are required", NULL);
-    if (!(tof >= 0.0)) return bad("--tof must be > 0", NULL);
-    if (!isnan(gm) && !(gm > 0.0)) return bad("--gm must be > 0", NULL);
-    if (!isnan(period_h) && !(period_h > 0.0)) return bad("--period-h must be > 0", NULL);
+    if (!(tof >= 0.0)) return bad("--tof must be > 0 (or 0: least propellant)", NULL);
 
-    amigo_shape_load_opts lo = amigo_shape_load_opts_default();
-    char path[4096];
-    const char *file = shape, *name = shape;
-    struct stat sb;
-    if (stat(shape, &sb) != 0) {
-        const amigo_body_info *b = amigo_body_find(shape);
-        if (b == NULL) {
-            fprintf(stderr, "amigo hop: --shape '%s' is neither a readable file nor a known body (see --help)\n", shape);
-            return 2;
-        }
-        if (amigo_body_shape_path(b, data_dir, path, sizeof path) != AMIGO_OK) return bad("data path too long", NULL);
-        file = path;
-        lo.units = b->units;
-        lo.zero_based = b->zero_based;
-        if (isnan(gm)) gm = b->gm_m3s2;
-        if (isnan(period_h)) period_h = b->period_s / 3600.0;
+    amigo_tool_body body;
+    if (amigo_tool_body_load(prog, &bo, &body) != AMIGO_TOOL_LOADED) return 2; /* bad argument or shape file */
+    amigo_shape s = body.shape;
+    const char *name = body.name;
+    double gm = body.gm_m3s2, period_h = body.period_h;
+    if (isnan(gm) || isnan(period_h)) {
+        amigo_tool_body_free(&body);
+        return bad("a shape file needs --gm GM and --period-h P", NULL);
     }
-    if (units != NULL) {
-        if (strcmp(units, "km") == 0) lo.units = AMIGO_SHAPE_UNITS_KM;
-        else if (strcmp(units, "m") == 0) lo.units = AMIGO_SHAPE_UNITS_M;
-        else return bad("--units must be km or m", units);
-    }
-    if (zero_based) lo.zero_based = 1;
-    if (isnan(gm) || isnan(period_h)) return bad("a shape file needs --gm GM and --period-h P", NULL);
     pp.period_s = period_h * 3600.0;
-    if (amigo_planner_params_validate(&pp) != AMIGO_OK)
+    if (amigo_planner_params_validate(&pp) != AMIGO_OK) {
+        amigo_tool_body_free(&body);
         return bad("invalid planner parameter (thrust, mass, isp, cone in (0, 90) deg, escape-frac in (0, 1], max-hop > 0)", NULL);
-
-    amigo_shape s;
-    amigo_errbuf eb = {{0}};
-    amigo_status st = amigo_shape_load(file, &lo, &s, &eb);
-    if (st < 0) {
-        fprintf(stderr, "amigo hop: cannot load shape: %s (%s)\n", eb.msg[0] ? eb.msg : file, amigo_status_str(st));
-        return 2;
     }
+    amigo_status st;
     double density;
     amigo_polygrav *g = NULL;
     amigo_bvh *bvh = NULL;
@@ -218,7 +165,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "amigo hop: gravity / surface model: %s\n", amigo_status_str(st));
         goto done;
     }
-    double t0 = now_s();
+    double t0 = amigo_tool_wall_s();
     st = amigo_planner_create(&pp, g, bvh, &pl);
     if (st < 0) {
         fprintf(stderr, "amigo hop: planner: %s\n", amigo_status_str(st));
@@ -230,7 +177,7 @@ int main(int argc, char **argv)
     memcpy(pts + 3 * np++, to, sizeof to);
     int failed = -1;
     st = amigo_planner_route(pl, np, pts, tof, proj, MAX_LEGS, legs, &nl, &failed);
-    double wall = now_s() - t0;
+    double wall = amigo_tool_wall_s() - t0;
     if (st < 0) {
         if (st == AMIGO_ERR_CAPACITY)
             fprintf(stderr, "amigo hop: the route needs more than %d hops (raise --max-hop)\n", MAX_LEGS);
@@ -295,6 +242,6 @@ done:
     amigo_planner_destroy(pl);
     amigo_bvh_destroy(bvh);
     amigo_polygrav_destroy(g);
-    amigo_shape_free(&s);
+    amigo_tool_body_free(&body);
     return rc;
 }
