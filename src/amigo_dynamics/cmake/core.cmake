@@ -36,3 +36,8 @@ target_link_libraries(amigo_dynamics_toolsupport PUBLIC amigo_dynamics_core)
 amigo_add_unit_tests(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/test/unit")
 amigo_add_tools(amigo_dynamics amigo_dynamics_core "${AMIGO_DYNAMICS_DIR}/src/tools")
 
+# Script-level check of the CLI tools (issues 3 and 4: --help, bad inputs, CSV formats, --stop-on-impact
+# ending on the mesh).
+add_test(NAME amigo_dynamics_tools_cli_check
+         COMMAND bash "${AMIGO_DYNAMICS_DIR}/test/scripts/tools_cli_check.sh" "${CMAKE_BINARY_DIR}/bin")
+set_tests_properties(amigo_dynamics_tools_cli_check PROPERTIES LABELS core TIMEOUT 300)

@@ -25,3 +25,8 @@ amigo_add_tools(amigo_gnc amigo_gnc_core "${AMIGO_GNC_DIR}/src/tools")
 add_test(NAME amigo_gnc_hop_propagate_check
          COMMAND bash "${AMIGO_GNC_DIR}/test/scripts/hop_propagate_check.sh" "${CMAKE_BINARY_DIR}/bin")
 set_tests_properties(amigo_gnc_hop_propagate_check PROPERTIES LABELS core TIMEOUT 600)
+
+# Command-line checks of amigo_hop (issue 5 item 5: JSON keys, refusals exit 1, bad input exit 2).
+add_test(NAME amigo_gnc_hop_cli_check
+         COMMAND bash "${AMIGO_GNC_DIR}/test/scripts/hop_cli_check.sh" "${CMAKE_BINARY_DIR}/bin")
+set_tests_properties(amigo_gnc_hop_cli_check PROPERTIES LABELS core TIMEOUT 300)
