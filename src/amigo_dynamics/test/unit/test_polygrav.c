@@ -634,6 +634,9 @@ START_TEST(negative_statuses)
     o = amigo_polygrav_opts_default();
     o.max_threads = -1;
     ck_assert_int_eq(amigo_polygrav_create_ex(&s, 1.0, &o, &h), AMIGO_ERR_PARAM);
+    ck_assert_int_eq(amigo_polygrav_create_ex(NULL, 1.0, NULL, &h), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_polygrav_create_ex(&s, 1.0, NULL, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_polygrav_create_ex(&s, NAN, NULL, &h), AMIGO_ERR_NONFINITE);
     o = amigo_polygrav_opts_default();
     o.kernel = AMIGO_POLYGRAV_KERNEL_AVX2;
     amigo_status st = amigo_polygrav_create_ex(&s, 1.0, &o, &h);
