@@ -16,4 +16,5 @@ robots:
 params:
   gains_file: config/asmc.yaml
   dwell_s: 120.0
+  max_hop_m: 25.0          # split the ~45 m legs (the paper: longer excursions take several hops)
   t_max_s: 43200.0

@@ -774,10 +774,28 @@ static int brake_now(const amigo_mission *m, mrobot *r)
     if (stage1 && local_up(m, r, up, &gmag) == 0) n = up;
     r->v_n = amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, n);
     double cosz = amigo_v3_dot(zA, n);
-    if (cosz < (stage1 ? (r->altitude_m < 1.5 ? 0.94 : 0.866) : (r->trims > 0 ? 0.64 : 0.866))) return 0;
-    if (!stage1 && r->trims > 0 && !r->braking && r->att_err > 0.05) return 0; /* trim: aligned first */
-    /* stage 0 runs while the velocity still has a component against the thrust (it only removes that) */
-    if (!stage1 && r->braking) return amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, zA) < -v_td && r->speed > v_td;
+    if (!stage1) {
+        /* stage 0: the thrust must oppose the velocity (within 35 deg, 50 deg on a trim); the vertical
+         * distance covered while braking |v|^2 / (2 a) along v is compared with the height above hover */
+        /* a running stage-0 burn continues while the velocity has a component against the thrust */
+        if (r->braking) return amigo_v3_dot(r->y + AMIGO_ROBOT_Y_V, zA) < -v_td && r->speed > v_td;
+        double sp = r->speed;
+        if (!(sp > v_td)) return 0;
+        double vhat[3];
+        amigo_v3_scale(vhat, 1.0 / sp, r->y + AMIGO_ROBOT_Y_V);
+        double c_opp = -amigo_v3_dot(zA, vhat);
+        if (c_opp < (r->trims > 0 ? 0.64 : 0.82)) return 0;
+        if (!r->braking && r->trims > 0 && r->att_err > 0.05) return 0; /* trim: aligned first */
+        if (!(r->v_n < -v_td)) return 0;
+        amigo_field_sample fs0;
+        if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || lin_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs0) < 0) return 0;
+        double a_eff = m->a_T * c_opp - fmax(0.0, amigo_v3_dot(fs0.g_A_mps2, vhat));
+        if (!(a_eff > 1e-6)) return 0;
+        double d_vert = (sp * sp - v_td * v_td) / (2.0 * a_eff) * (-r->v_n / sp);
+        double h0 = r->altitude_m - m->h_rest - h_stop;
+        return h0 <= d_vert + 0.05 + fabs(r->v_n) * m->sc.params.dt_s;
+    }
+    if (cosz < (r->altitude_m < 1.5 ? 0.94 : 0.866)) return 0;
     if (!(r->v_n < -v_td)) return 0;
     /* effective gravity from the robot's linearised field (no polyhedron evaluation per step) */
     amigo_field_sample fs;
