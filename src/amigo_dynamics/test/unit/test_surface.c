@@ -22,6 +22,7 @@
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
 #include "body_meshes.h"
+#include "brute_force.h"
 
 #define TOL 1e-12
 
@@ -38,31 +39,6 @@ static double box_sd(const double p[3], const double lo[3], const double hi[3])
     return out2 > 0.0 ? sqrt(out2) : mx;
 }
 
-static int ray_tri_hit(const double o[3], const double d[3], const double *a, const double *b, const double *c)
-{
-    double e1[3], e2[3], n[3];
-    amigo_v3_sub(e1, b, a);
-    amigo_v3_sub(e2, c, a);
-    amigo_v3_cross(n, e1, e2);
-    double dn = amigo_v3_dot(d, n);
-    if (dn == 0.0) return 0;
-    double ao[3];
-    amigo_v3_sub(ao, a, o);
-    double t = amigo_v3_dot(ao, n) / dn;
-    if (t < 0.0) return 0;
-    double x[3];
-    amigo_v3_axpy(x, o, t, d);
-    const double *P[3] = {a, b, c};
-    for (int k = 0; k < 3; ++k) {
-        double e[3], px[3], cr[3];
-        amigo_v3_sub(e, P[(k + 1) % 3], P[k]);
-        amigo_v3_sub(px, x, P[k]);
-        amigo_v3_cross(cr, e, px);
-        if (amigo_v3_dot(cr, n) < 0.0) return 0;
-    }
-    return 1;
-}
-
 static int parity_inside(const amigo_shape *s, const double p[3], uint64_t *st)
 {
     int votes = 0;
@@ -74,46 +50,11 @@ static int parity_inside(const amigo_shape *s, const double p[3], uint64_t *st)
         size_t n = 0;
         for (size_t f = 0; f < s->n_faces; ++f) {
             const uint32_t *ix = &s->faces[3 * f];
-            n += (size_t)ray_tri_hit(p, d, &s->v_PO_A_m[3 * ix[0]], &s->v_PO_A_m[3 * ix[1]], &s->v_PO_A_m[3 * ix[2]]);
+            n += body_ref_ray_tri(p, d, &s->v_PO_A_m[3 * ix[0]], &s->v_PO_A_m[3 * ix[1]], &s->v_PO_A_m[3 * ix[2]]) >= 0.0;
         }
         votes += (int)(n % 2);
     }
     return votes >= 2;
-}
-
-static double brute_dist(const amigo_shape *sh, const double p[3])
-{
-    double ref = INFINITY;
-    for (size_t f = 0; f < sh->n_faces; ++f) {
-        const uint32_t *ix = &sh->faces[3 * f];
-        const double *A = &sh->v_PO_A_m[3 * ix[0]], *B = &sh->v_PO_A_m[3 * ix[1]], *C = &sh->v_PO_A_m[3 * ix[2]];
-        double e1[3], e2[3], n[3], ap[3], q[3];
-        amigo_v3_sub(e1, B, A);
-        amigo_v3_sub(e2, C, A);
-        amigo_v3_cross(n, e1, e2);
-        amigo_v3_normalize(n);
-        amigo_v3_sub(ap, p, A);
-        double h = amigo_v3_dot(ap, n);
-        amigo_v3_axpy(q, p, -h, n);
-        double dd = INFINITY;
-        const double *P[3] = {A, B, C};
-        int inside = 1;
-        for (int k = 0; k < 3; ++k) {
-            double e[3], pq[3], cr[3], m[3], w[3];
-            amigo_v3_sub(e, P[(k + 1) % 3], P[k]);
-            amigo_v3_sub(pq, q, P[k]);
-            amigo_v3_cross(cr, e, pq);
-            if (amigo_v3_dot(cr, n) < 0.0) inside = 0;
-            double t = amigo_v3_dot(pq, e) / amigo_v3_dot(e, e);
-            t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
-            amigo_v3_axpy(m, P[k], t, e);
-            amigo_v3_sub(w, p, m);
-            if (amigo_v3_norm(w) < dd) dd = amigo_v3_norm(w);
-        }
-        if (inside && fabs(h) < dd) dd = fabs(h);
-        if (dd < ref) ref = dd;
-    }
-    return ref;
 }
 
 START_TEST(box_signed_distance_near_edges_and_corners)
@@ -167,7 +108,7 @@ START_TEST(bumpy_signed_distance_vs_parity)
             for (int k = 0; k < 3; ++k) p[k] *= 0.2 + 1.3 * body_rand(&st);
         amigo_surface_point sp;
         ck_assert_int_eq(amigo_surface_closest(b, p, &sp), AMIGO_OK);
-        double ref = brute_dist(&s, p);
+        double ref = body_ref_closest(&s, p, NULL);
         ck_assert_msg(fabs(fabs(sp.signed_distance_m) - ref) <= 1e-12 * 10.0 + 1e-12, "i=%d |sd| %.17g ref %.17g", i,
                       fabs(sp.signed_distance_m), ref);
         if (ref > 1e-9) {
@@ -321,7 +262,7 @@ static void itokawa_case(const char *name, int n_points, uint64_t seed)
         for (int k = 0; k < 3; ++k) p[k] = s.v_PO_A_m[3 * v + k] + spread * (body_rand(&r) - 0.5);
         amigo_surface_point sp;
         ck_assert_int_eq(amigo_surface_closest(b, p, &sp), AMIGO_OK);
-        double ref = brute_dist(&s, p);
+        double ref = body_ref_closest(&s, p, NULL);
         ck_assert_msg(fabs(fabs(sp.signed_distance_m) - ref) <= 1e-9, "%s i=%d |sd| %.17g ref %.17g", name, i,
                       fabs(sp.signed_distance_m), ref);
         if (ref > 1e-6) {
