@@ -16,13 +16,13 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "dynamics_convert.h"
-#include "gravity_cache.h"
 #include "terrain_patch.h"
 #include "shim_util.h"
 
 extern "C" {
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/bvh.h"
+#include "amigo_dynamics/field_cache.h"
 #include "amigo_dynamics/integrator.h"
 #include "amigo_dynamics/orbit.h"
 #include "amigo_dynamics/polygrav.h"
@@ -39,7 +39,7 @@ struct SimRobot {
     std::string name, base;  // "amigo_1", "amigo_1/base_link"
     amigo_robot_params p{};
     amigo_robot_input u{};
-    GravityCache gravity;
+    amigo_field_cache gravity{};  // Taylor cache of the exact field (field_cache.h), updated once per step
     TerrainPatch terrain;  // local BVH for the contact queries (terrain_patch.h)
     amigo_robot_world w_local{};  // the world with this robot's gravity cache
     std::unique_ptr<amigo_ode, void (*)(amigo_ode *)> ode{nullptr, amigo_ode_destroy};
@@ -178,10 +178,14 @@ private:
         p.gravity_gradient = gravity_gradient_ ? 1 : 0;
         require_ok(pnh, amigo_robot_params_validate(&p), "amigo_robot_params_validate (" + name + ")");
         r->u = amigo_robot_input_zero();
-        // the world, with this robot's gravity cache (Taylor expansion of the exact field, gravity_cache.h)
-        r->gravity.init(world_.gravity, recenter_m_);
+        // the world, with this robot's gravity cache (core field_cache.h: Taylor expansion of the exact
+        // field, re-anchored every gravity/recenter_m; anchored below at the initial state)
+        amigo_field_cache_params gp = amigo_field_cache_params_default();
+        gp.radius_m = recenter_m_;
+        require_ok(pnh, amigo_field_cache_params_validate(&gp), "amigo_field_cache_params_validate (gravity/recenter_m)");
+        require_ok(pnh, amigo_field_cache_init(&gp, &world_.gravity, &r->gravity), "amigo_field_cache_init");
         r->w_local = world_;
-        r->w_local.gravity = r->gravity.field();
+        r->w_local.gravity = amigo_field_cache_field(&r->gravity);
         double bound = 0;  // reach of the contact shape from the CoM
         for (int i = 0; i < 8; ++i) {
             const double *c = p.contact_shape.r_corner_B_m[i];
@@ -224,6 +228,7 @@ private:
         q_rotate_inv(st.q_AB, world_.omega_AN_A_radps, wAN_B);
         for (int k = 0; k < 3; ++k) st.omega_BN_B_radps[k] = w_BA_B[k] + wAN_B[k];
         require_ok(pnh, amigo_robot_state_pack(&st, r->y), "amigo_robot_state_pack");
+        require_ok(pnh, amigo_field_cache_update(&r->gravity, r->y + AMIGO_ROBOT_Y_R, nullptr), "amigo_field_cache_update");
 
         amigo_ode_params op = amigo_ode_params_default();
         op.method = AMIGO_ODE_RK4;
@@ -305,6 +310,14 @@ private:
                 continue;
             }
             r.w_local.terrain = terrain;
+            // gravity: re-anchor (one exact evaluation) when the robot left the cache's radius; the RK4
+            // stages then evaluate the cache's const view
+            const amigo_status sg = amigo_field_cache_update(&r.gravity, r.y + AMIGO_ROBOT_Y_R, nullptr);
+            if (sg < 0) {
+                diag_.core_error("gravity " + r.name, sg);
+                ROS_ERROR_THROTTLE(5.0, "dynamics: %s: gravity cache: %s", r.name.c_str(), amigo_status_str(sg));
+                continue;
+            }
             double t_reached = 0, y[AMIGO_ROBOT_NY];
             const amigo_status s = amigo_ode_advance(r.ode.get(), t_next, &t_reached, y, nullptr);
             if (s < 0) {
@@ -329,7 +342,7 @@ private:
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
             diag_.set("steps", n_steps_);
             long exact = 0;
-            for (auto &r : robots_) exact += r->gravity.n_exact();
+            for (auto &r : robots_) exact += r->gravity.n_exact;
             diag_.set("gravity_exact_evals", exact);
             diag_.note("achieved_real_time_factor", std::to_string(wall > 0 ? t_s_ / wall : 0.0));
             diag_.publish(ros::Time(t_s_));
