@@ -4,7 +4,7 @@
  * (a 100 m box top face), uniform gravity 1e-4 m/s^2 (Itokawa-like, the harder case for lifting),
  * the robot starting at rest on its side (sphere and one bottom cube edge down, the tilt found by
  * letting it settle from the closed-form side-rest tilt), the controller's chip levels turned into
- * nozzle thrusts by the actuator bridge (actuators.h) every 0.5 s, RK4 at h = 4 ms (integrator.h)
+ * nozzle thrusts by the actuator bridge (actuators.h) every 0.5 s, RK4 at h = 5 ms (integrator.h)
  * with the contact projection: the "equivalent in 3D" of issue 6 item 3, the planar law applied per
  * body axis through amigo_upright_input_from_3d().
  * Planar: the BODY team's planar.h (eqs 32-43 by Lagrange, rigid corner + sphere geometry), whose
@@ -13,7 +13,7 @@
  * u_max = 1.5e-6 N m: 1.0e-6 at 6e-5 m/s^2 (Bennu-like; must reach theta = pi/2 across K, C, mu) and
  * 1.66e-6 at 1e-4 (must NOT). The model has one corner, so upright is not a rest state there (the
  * second bottom corner would land): success = theta reaches pi/2 - tol.
- * Success (a property, no tolerance tuning): within 1600 s the robot stands on its cube's bottom face
+ * Success (a property, no tolerance tuning): within 1400 s the robot stands on its cube's bottom face
  * (tilt < 1 deg, the sphere out of contact, the 4 bottom corners in contact) at rest (|v| < 1e-4 m/s,
  * |w| < 1e-3 rad/s) and stays so. Swept: K_cube in {50, 200, 500, 1000} N/m (sphere K/4), C in
  * {2, 4, 8.5, 20} N s/m, mu in {0.2, 0.6, 1.0}, one at a time around the contact.h defaults (200, 8.5,
@@ -371,7 +371,7 @@ static void run_upright(double K, double C, double mu, int axis, double sign, up
     amigo_ode_params op = amigo_ode_params_default();
     op.method = AMIGO_ODE_RK4;
     op.n = AMIGO_ROBOT_NY;
-    op.h_s = 0.004;
+    op.h_s = 0.005;
     op.max_steps = 100000000;
     amigo_ode *o = NULL;
     ck_assert_int_eq(amigo_ode_create(&op, rhs, NULL, proj, &s, &o), AMIGO_OK);
@@ -391,7 +391,7 @@ static void run_upright(double K, double C, double mu, int axis, double sign, up
     const double n_A[3] = {0, 0, 1};
     const double dt = ap.valve_period_s;
     res->t_upright_s = NAN;
-    for (double t_end = t + 1600.0; t < t_end - 1e-9;) {
+    for (double t_end = t + 1400.0; t < t_end - 1e-9;) {
         double u[2];
         int lift = 0;
         for (int ax = 0; ax < 2; ++ax) {
