@@ -9,10 +9,18 @@ run() { # tool args...
   local t="$1"; shift
   if [ -n "$bin" ]; then "$bin/amigo_$t" "$@"; else "$(dirname "$0")/../../../../amigo" "$t" "$@"; fi
 }
-check() { # body hop-args...
+check() { # [--len MIN:MAX] body hop-args...   (--len: launch-to-target distance of the single hop, m)
+  local len=""
+  if [ "$1" = "--len" ]; then len="$2"; shift 2; fi
   local body="$1"; shift
   local plan; plan="$(run hop --shape "$body" "$@")"
   local n; n="$(python3 -c 'import json,sys; print(len(json.loads(sys.argv[1])["legs"]))' "$plan")"
+  if [ -n "$len" ]; then
+    python3 -c 'import json,sys,math
+d=json.loads(sys.argv[1]); lo,hi=map(float,sys.argv[2].split(":")); l=d["legs"]
+e=math.dist(l[0]["launch_m"],l[0]["target_m"]) if len(l)==1 else -1
+print("%s hop length %.1f m (expected %s)"%(sys.argv[3],e,sys.argv[2])); sys.exit(0 if lo<=e<=hi else 1)' "$plan" "$len" "$body"
+  fi
   for ((k = 0; k < n; k++)); do
     local st te
     read -r st te < <(python3 -c 'import json,sys
@@ -25,7 +33,15 @@ e=math.dist(row[1:4],l["target_m"]); print("%s leg %s: landing %.4g m from the t
 sys.exit(0 if e<=0.25 else 1)' "$plan" "$k" "$last" "$body"
   done
 }
+# short (~10 m), medium (~50 m) and long (~150 m) hops on each body (issue 5 "Done when"; points near
+# the surface so that their projections are that far apart: 9.9 / 49.8 / 149.5 m on Itokawa,
+# 10.0 / 47.3 / 148.6 m on Bennu), then a waypoint route and a high projection
+check --len 7:13 itokawa --from -8,0,124 --to 2,0,124
+check --len 40:60 itokawa --from -8,0,124 --to 42,0,122
+check --len 130:170 itokawa --from -60,0,120 --to 90,0,115
+check --len 7:13 bennu --from 140,0.5,187 --to 132,0.5,193
+check --len 40:60 bennu --from 140,0.5,187 --to 102,0.5,214
+check --len 130:170 bennu --from 150,0,200 --to 20,80,230
 check itokawa --from -8,0,200 --to 42,0,200
 check itokawa --from -100,0,200 --via -60,10,207 --via -20,0,200 --to 170,0,200
-check bennu --from 150,0,200 --to 20,80,230
 echo "hop_propagate_check: all landings within 0.25 m"
