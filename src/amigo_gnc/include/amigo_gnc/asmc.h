@@ -11,7 +11,8 @@
  * Law, per control step (period dt):
  *   q_TB  = q_RT^* (x) q_RB, sign chosen so that q_TB.w >= 0 (shortest path)
  *   qv    = vector part of q_TB (the paper's q_v, "identity" = aligned with T)
- *   S     = omega_BR_B + k1 qv                                    (eq 10)
+ *   S     = omega_BR_B + k1' qv, k1' = k1, or omega_slew_max / ||qv|| when k1 ||qv|| exceeds
+ *           omega_slew_max > 0 (rate-demand cap, a project extension; 0 = eq 10 exactly)   (eq 10)
  *   xi    = [qv, omega_BR_B, 1],  ||xi|| = sqrt(|qv|^2 + |omega|^2 + 1)   (eq 13)
  *   u_a   = beta k2 k3 ||xi|| S / ||S||   (S/||S|| as in Zhu et al.; the paper's eq 12 prints
  *           ||S||/S, a slip, NOTES.md; u_a = 0 when ||S|| = 0)     (eq 12)
@@ -27,6 +28,9 @@
  *   frozen while ||S|| <= adapt_deadzone (the standard dead-zone modification of adaptive laws: with
  *   a quantised actuator S never reaches 0, and without it the gains would drift up forever and the
  *   controller would fire the largest level at every step around the target).
+ * - The rate-demand cap: a residual spin slower than k1 makes the paper's S change sign twice per
+ *   turn; with unequal authority in the two directions (a nozzle stuck closed) the robot was seen to
+ *   lock into a steady spin. Capping the demand gives rate nulling priority (config/asmc.yaml).
  * - The reference rate is omega_BR_B: when R rotates (asteroid_fixed), the caller subtracts the
  *   frame's rate, omega_BR_B = omega_BN_B - C_BR omega_RN_R.
  */

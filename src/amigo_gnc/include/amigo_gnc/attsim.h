@@ -138,7 +138,8 @@ double amigo_attsim_double_integrator_time(double x0, double v0, double a);
 
 /**
  * Bang-bang lower bound on the settle time (documented reference, not a proof for the coupled 3D
- * problem): per body axis i, a decoupled double integrator with the largest torque the actuators
+ * problem: the gyroscopic coupling and the per-axis split of the rotation vector can let a run beat it,
+ * e.g. Figure 11 with -20 % inertia settles at 0.97 of it): per body axis i, a decoupled double integrator with the largest torque the actuators
  * allow, a_i = u_max_i / J_ii (x, y: the chip's u_max; z: the wheel torque limit), starting from the
  * error rotation vector component theta_i = phi e_i (phi = 2 atan2(||q_v||, q_w), e = q_v/||q_v||)
  * and rate omega_i; the time-optimal time to (0, 0), minimised over the equivalent targets
