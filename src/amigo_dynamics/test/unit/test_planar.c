@@ -29,6 +29,7 @@
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 #include "body_meshes.h"
+#include "robot_sim.h"
 
 typedef struct pctx {
     amigo_planar_params p;
@@ -201,24 +202,6 @@ static amigo_status const_field(const void *ctx, const double r[3], amigo_field_
     out->U_m2ps2 = amigo_v3_dot(g, r);
     return AMIGO_OK;
 }
-typedef struct rctx {
-    amigo_robot_params p;
-    amigo_robot_world w;
-    amigo_robot_input u;
-} rctx;
-static int rrhs(double t, const double *y, double *yd, void *user)
-{
-    (void)t;
-    rctx *s = user;
-    return amigo_robot_deriv(&s->p, &s->w, &s->u, y, yd, NULL) < 0 ? -1 : 0;
-}
-static void rproj(double t, double *y, void *user)
-{
-    (void)t;
-    rctx *s = user;
-    (void)amigo_robot_project(&s->p, &s->w, y);
-}
-
 START_TEST(contact_3d_matches_planar_tip_over)
 {
     amigo_shape sh;
@@ -226,7 +209,7 @@ START_TEST(contact_3d_matches_planar_tip_over)
     ck_assert_int_eq(body_mesh_box(&sh, lo, hi), 0);
     amigo_bvh *b = NULL;
     ck_assert_int_eq(amigo_bvh_create(&sh, &b), AMIGO_OK);
-    rctx r;
+    robot_sim r;
     r.p = amigo_robot_params_default();
     r.p.contact.mu = 0.0;
     memset(&r.w, 0, sizeof r.w);
@@ -272,7 +255,7 @@ START_TEST(contact_3d_matches_planar_tip_over)
     op.h_s = h;
     op.max_steps = 100000000;
     amigo_ode *o3 = NULL;
-    ck_assert_int_eq(amigo_ode_create(&op, rrhs, NULL, rproj, &r, &o3), AMIGO_OK);
+    ck_assert_int_eq(amigo_ode_create(&op, robot_sim_rhs, NULL, robot_sim_project, &r, &o3), AMIGO_OK);
     ck_assert_int_eq(amigo_ode_reset(o3, 0.0, y3), AMIGO_OK);
     amigo_ode *o2 = pode(&pc, h);
     ck_assert_int_eq(amigo_ode_reset(o2, 0.0, y2), AMIGO_OK);

@@ -40,6 +40,7 @@
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 #include "body_meshes.h"
+#include "robot_sim.h"
 
 /* ---- fields ---- */
 static amigo_status const_field(const void *ctx, const double r[3], amigo_field_sample *out)
@@ -64,24 +65,7 @@ static amigo_status pm_field(const void *ctx, const double r[3], amigo_field_sam
     return AMIGO_OK;
 }
 
-typedef struct sim {
-    amigo_robot_params p;
-    amigo_robot_world w;
-    amigo_robot_input u;
-} sim;
-
-static int rhs(double t, const double *y, double *yd, void *user)
-{
-    (void)t;
-    sim *s = user;
-    return amigo_robot_deriv(&s->p, &s->w, &s->u, y, yd, NULL) < 0 ? -1 : 0;
-}
-static void proj(double t, double *y, void *user)
-{
-    (void)t;
-    sim *s = user;
-    (void)amigo_robot_project(&s->p, &s->w, y);
-}
+typedef robot_sim sim;
 
 static amigo_ode *make_ode(sim *s, double h)
 {
@@ -91,7 +75,7 @@ static amigo_ode *make_ode(sim *s, double h)
     op.h_s = h;
     op.max_steps = 100000000;
     amigo_ode *o = NULL;
-    ck_assert_int_eq(amigo_ode_create(&op, rhs, NULL, proj, s, &o), AMIGO_OK);
+    ck_assert_int_eq(amigo_ode_create(&op, robot_sim_rhs, NULL, robot_sim_project, s, &o), AMIGO_OK);
     return o;
 }
 
@@ -372,7 +356,7 @@ START_TEST(cube_landing_with_cvode)
         op.h_s = 1e-3; /* max step: do not step over the contact */
         op.max_steps = 10000000;
         amigo_ode *o = NULL;
-        ck_assert_int_eq(amigo_ode_create(&op, rhs, NULL, proj, &s, &o), AMIGO_OK);
+        ck_assert_int_eq(amigo_ode_create(&op, robot_sim_rhs, NULL, robot_sim_project, &s, &o), AMIGO_OK);
         ck_assert_int_eq(amigo_ode_reset(o, 0.0, y), AMIGO_OK);
         /* sample finely and take the speed at the first exit (z back above zb) */
         int touched = 0;
