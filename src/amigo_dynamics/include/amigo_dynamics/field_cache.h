@@ -140,6 +140,18 @@ amigo_status amigo_field_cache_anchor(amigo_field_cache *c, const double r_PO_A_
  */
 amigo_status amigo_field_cache_eval(const amigo_field_cache *c, const double r_PO_A_m[3], amigo_field_sample *out);
 
+/**
+ * The Taylor model alone, without a cache (header formulas): for models that hold their own anchors
+ * (e.g. a surrogate blending several expansions). Pure, no fallback, no radius.
+ * @param r0_PO_A_m [m] anchor, asteroid_fixed
+ * @param s0        exact sample at the anchor
+ * @param r_PO_A_m  [m] field point, asteroid_fixed
+ * @param out       sample (untouched on failure)
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE (r0 or r)
+ */
+amigo_status amigo_field_cache_taylor(const double r0_PO_A_m[3], const amigo_field_sample *s0, const double r_PO_A_m[3],
+                                      amigo_field_sample *out);
+
 /** @return the field view (eval = amigo_field_cache_eval, ctx = c) for field.h consumers. */
 amigo_field amigo_field_cache_field(const amigo_field_cache *c);
 

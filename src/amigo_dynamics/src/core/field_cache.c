@@ -103,15 +103,10 @@ amigo_status amigo_field_cache_update(amigo_field_cache *c, const double r_PO_A_
     return AMIGO_OK;
 }
 
-amigo_status amigo_field_cache_eval(const amigo_field_cache *c, const double r_PO_A_m[3], amigo_field_sample *out)
+/* U = U0 + g0.d + d.H0 d / 2, g = g0 + H0 d, H = H0, laplacian = lap0 (field_cache.h) */
+static void taylor(const double d[3], const amigo_field_sample *s0, amigo_field_sample *out)
 {
-    if (!c || !r_PO_A_m || !out) return AMIGO_ERR_NULL;
-    if (!amigo_v3_isfinite(r_PO_A_m)) return AMIGO_ERR_NONFINITE;
-    if (!c->valid) return AMIGO_ERR_STATE;
-    double d[3], Hd[3];
-    amigo_v3_sub(d, r_PO_A_m, c->r0_PO_A_m);
-    if (amigo_v3_norm(d) > c->p.fallback_factor * c->radius_now_m) return amigo_field_eval(&c->exact, r_PO_A_m, out);
-    const amigo_field_sample *s0 = &c->s0;
+    double Hd[3];
     amigo_sym6_mul_v3(Hd, s0->H_A_ps2, d);
     amigo_field_sample o;
     amigo_v3_add(o.g_A_mps2, s0->g_A_mps2, Hd);
@@ -119,6 +114,28 @@ amigo_status amigo_field_cache_eval(const amigo_field_cache *c, const double r_P
     memcpy(o.H_A_ps2, s0->H_A_ps2, sizeof o.H_A_ps2);
     o.laplacian_ps2 = s0->laplacian_ps2;
     *out = o;
+}
+
+amigo_status amigo_field_cache_eval(const amigo_field_cache *c, const double r_PO_A_m[3], amigo_field_sample *out)
+{
+    if (!c || !r_PO_A_m || !out) return AMIGO_ERR_NULL;
+    if (!amigo_v3_isfinite(r_PO_A_m)) return AMIGO_ERR_NONFINITE;
+    if (!c->valid) return AMIGO_ERR_STATE;
+    double d[3];
+    amigo_v3_sub(d, r_PO_A_m, c->r0_PO_A_m);
+    if (amigo_v3_norm(d) > c->p.fallback_factor * c->radius_now_m) return amigo_field_eval(&c->exact, r_PO_A_m, out);
+    taylor(d, &c->s0, out);
+    return AMIGO_OK;
+}
+
+amigo_status amigo_field_cache_taylor(const double r0_PO_A_m[3], const amigo_field_sample *s0, const double r_PO_A_m[3],
+                                      amigo_field_sample *out)
+{
+    if (!r0_PO_A_m || !s0 || !r_PO_A_m || !out) return AMIGO_ERR_NULL;
+    if (!amigo_v3_isfinite(r0_PO_A_m) || !amigo_v3_isfinite(r_PO_A_m)) return AMIGO_ERR_NONFINITE;
+    double d[3];
+    amigo_v3_sub(d, r_PO_A_m, r0_PO_A_m);
+    taylor(d, s0, out);
     return AMIGO_OK;
 }
 

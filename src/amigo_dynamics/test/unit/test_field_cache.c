@@ -21,7 +21,8 @@
  *  - Re-anchoring: exactly at the radius (0.999 / 1.001 radius) for fixed and automatic radii, forced
  *    anchor, reset; counters. Fallback beyond fallback_factor * radius: bit-identical to the exact field.
  *  - Determinism: two caches fed the same sequence give bit-identical samples (== on doubles on purpose);
- *    the const view never changes the cache's bytes.
+ *    the const view never changes the cache's bytes; the stateless amigo_field_cache_taylor() gives the
+ *    view's sample bit for bit.
  *  - Every negative status of every public function (NULL, NaN, invalid params, no anchor, a failing
  *    exact field).
  */
@@ -339,6 +340,14 @@ START_TEST(determinism_and_const_view)
             ck_assert(memcmp(&sa, &sd, sizeof sa) == 0);
         }
         ck_assert(memcmp(&snap, &a, sizeof a) == 0); /* the view never mutates */
+        {   /* the stateless Taylor helper is the same model, bit for bit */
+            double rs[3];
+            amigo_v3_axpy(rs, r, 1.5, v);
+            amigo_field_sample sv, st;
+            ck_assert_int_eq(amigo_field_cache_eval(&a, rs, &sv), AMIGO_OK);
+            ck_assert_int_eq(amigo_field_cache_taylor(a.r0_PO_A_m, &a.s0, rs, &st), AMIGO_OK);
+            ck_assert(memcmp(&sv, &st, sizeof sv) == 0);
+        }
         amigo_v3_add(r, r, v);
     }
     ck_assert(a.n_exact == b.n_exact);
@@ -434,6 +443,14 @@ START_TEST(negative_statuses)
     ck_assert(E == 0.0);
     /* reset */
     ck_assert_int_eq(amigo_field_cache_reset(NULL), AMIGO_ERR_NULL);
+    /* stateless Taylor helper */
+    ck_assert_int_eq(amigo_field_cache_taylor(NULL, &c.s0, r, &s), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_field_cache_taylor(r, NULL, r, &s), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_field_cache_taylor(r, &c.s0, NULL, &s), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_field_cache_taylor(r, &c.s0, r, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_field_cache_taylor(nanr, &c.s0, r, &s), AMIGO_ERR_NONFINITE);
+    ck_assert_int_eq(amigo_field_cache_taylor(r, &c.s0, infr, &s), AMIGO_ERR_NONFINITE);
+    ck_assert(memcmp(&s, &sref, sizeof s) == 0);
     /* a failing exact field: its status is returned and the cache is untouched */
     amigo_field bad_ex = { failing_field, NULL };
     amigo_field_cache fc;
