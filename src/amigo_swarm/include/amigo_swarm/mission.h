@@ -39,6 +39,13 @@
  * - Sleeping (Box2D style): a robot at rest in SCIENCE or DONE is not integrated (its state is an
  *   equilibrium in asteroid_fixed); it wakes when a burn is commanded.
  *
+ * - Mothership tracking and the link (issue 8 item 6, amigo_swarm tracker.h / link_budget.h): every
+ *   AMIGO_MISSION_TRACK_PERIOD_S the swarm tracker (default mothership: station 2 km over +x of
+ *   asteroid_inertial) measures each robot's inflatable centre with line of sight on the mesh; the link
+ *   meters MODELLED traffic per robot: telemetry of AMIGO_MISSION_TELEMETRY_BYTES every second down,
+ *   the track estimate (AMIGO_MISSION_ESTIMATE_BYTES) up at every tracking epoch, and one command
+ *   (AMIGO_MISSION_COMMAND_BYTES) up per planned hop; a refused command counts as lost.
+ *
  * Randomness (Monte Carlo dispersions) comes from the swarm rng (swarm_rng.h) seeded per run.
  * Allocation only in the _create functions.
  */
@@ -56,6 +63,11 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+#define AMIGO_MISSION_TRACK_PERIOD_S 10.0  /**< [s] mothership tracking epoch period */
+#define AMIGO_MISSION_TELEMETRY_BYTES 192.0 /**< [byte] robot -> mothership telemetry sample (1 Hz), incl. overhead */
+#define AMIGO_MISSION_ESTIMATE_BYTES 160.0  /**< [byte] mothership -> robot track estimate per epoch */
+#define AMIGO_MISSION_COMMAND_BYTES 320.0   /**< [byte] mothership -> robot hop command (plan) */
 
 /** Most hops (including correction and intermediate hops) a robot records. */
 #define AMIGO_MISSION_MAX_HOPS 64
@@ -169,6 +181,21 @@ amigo_status amigo_mission_robot_stats_get(const amigo_mission *m, size_t i, ami
 amigo_status amigo_mission_robot_sample_get(const amigo_mission *m, size_t i, amigo_mission_sample *out);
 /** The site route of robot @p i (projected surface points). @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE */
 amigo_status amigo_mission_robot_route(const amigo_mission *m, size_t i, size_t *n_sites, double sites_A_m[][3]);
+
+/**
+ * Tracking figures of the swarm so far (tracker.h amigo_tracker_figures).
+ * @param rms_position_error_m out [m] (NaN when no estimate yet); @param visible_fraction out [-]
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_STATE (the tracker failed during the run)
+ */
+amigo_status amigo_mission_tracking_figures(const amigo_mission *m, double *rms_position_error_m,
+                                            double *visible_fraction);
+/**
+ * Link figures so far (link_budget.h amigo_link_figures_compute on the modelled traffic).
+ * @param max_bytes_per_s_per_robot out [byte/s]; @param lost_commands out [-]
+ * @return AMIGO_OK, AMIGO_ERR_NULL, or amigo_link_figures_compute()'s failure
+ */
+amigo_status amigo_mission_link_figures(const amigo_mission *m, double *max_bytes_per_s_per_robot,
+                                        unsigned long *lost_commands);
 
 /** Result of the burn re-targeting. */
 typedef struct amigo_mission_burn_plan {

@@ -18,6 +18,9 @@
 #include "amigo_gnc/asmc.h"
 #include "amigo_gnc/sequencer.h"
 #include "amigo_swarm/coord.h"
+#include "amigo_swarm/link_budget.h"
+#include "amigo_swarm/tracker.h"
+#include "amigo_swarm/tracking.h"
 #include "amigo_swarm/swarm_rng.h"
 
 /* ================================================================== gravity cache */
@@ -443,6 +446,14 @@ struct amigo_mission {
     int finished;
     double h_rest;
     double a_T;
+    /* mothership tracking and link (modelled traffic) */
+    amigo_tracker_params tkp;
+    amigo_tracker *tk;
+    int track_failed;
+    double t_next_track, t_next_tm;
+    amigo_link_budget_params lbp;
+    amigo_link_budget *lb; /* 2 per robot: [2i] down (robot -> mothership), [2i+1] up */
+    unsigned long cmd_sent[AMIGO_SCENARIO_MAX_ROBOTS], cmd_recv[AMIGO_SCENARIO_MAX_ROBOTS];
 };
 
 static void emit(amigo_mission *m, size_t i, const char *fmt, ...)
@@ -884,6 +895,12 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         switch (e->to) {
         case AMIGO_SEQ_PLAN: r->plan_ready = r->plan_failed = 0; break;
         case AMIGO_SEQ_ORIENT:
+            {
+                int adm = 0;
+                m->cmd_sent[r->index]++;
+                if (amigo_link_budget_request(&m->lbp, &m->lb[2 * r->index + 1], t, AMIGO_MISSION_COMMAND_BYTES, &adm) >= 0 && adm)
+                    m->cmd_recv[r->index]++;
+            }
             r->touched = 0;
             r->land_stage = 0;
             r->t_replan = -INFINITY;
@@ -1146,6 +1163,14 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         fC = urand(&m->rng, sc->disp.regolith_frac);
         fmu = urand(&m->rng, sc->disp.regolith_frac);
     }
+    m->tkp = amigo_tracker_params_default();
+    m->tkp.mothership.spin_rate_rads = 2.0 * AMIGO_PI / sc->body.period_s;
+    m->tk = malloc(sizeof *m->tk);
+    m->lbp = amigo_link_budget_params_default();
+    m->lb = calloc(2 * m->n, sizeof *m->lb);
+    if (!m->tk || !m->lb) { amigo_mission_destroy(m); return AMIGO_ERR_NOMEM; }
+    if (amigo_tracker_init(&m->tkp, m->n, sc->seed + run_index + 0x9e3779b97f4a7c15ULL, m->tk) < 0) m->track_failed = 1;
+    for (size_t i = 0; i < 2 * m->n; ++i) amigo_link_budget_init(&m->lbp, &m->lb[i]);
     if (sc->n_pool > 0) {
         st = plan_pool(w, m);
         if (st < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, st, "mission: site assignment failed"); }
@@ -1259,6 +1284,8 @@ void amigo_mission_destroy(amigo_mission *m)
         amigo_ode_destroy(m->r[i].coarse);
     }
     amigo_ode_destroy(m->plan_ode);
+    free(m->tk);
+    free(m->lb);
     free(m->r);
     free(m);
 }
@@ -1286,6 +1313,32 @@ amigo_status amigo_mission_step(amigo_mission *m)
             r->st.failed = 1;
             emit(m, i, "robot failed: %s", amigo_status_str(st));
         }
+    }
+    /* modelled link traffic and mothership tracking */
+    if (m->t + 1e-9 >= m->t_next_tm) {
+        for (size_t i = 0; i < m->n; ++i) {
+            int adm = 0;
+            (void)amigo_link_budget_request(&m->lbp, &m->lb[2 * i], m->t, AMIGO_MISSION_TELEMETRY_BYTES, &adm);
+        }
+        m->t_next_tm += 1.0;
+    }
+    if (!m->track_failed && m->t + 1e-9 >= m->t_next_track) {
+        double rt[3 * AMIGO_SCENARIO_MAX_ROBOTS];
+        for (size_t i = 0; i < m->n; ++i) {
+            double c[3];
+            amigo_q_rotate(c, m->r[i].y + AMIGO_ROBOT_Y_Q, m->r[i].p.contact_shape.r_sphere_B_m);
+            amigo_v3_add(rt + 3 * i, m->r[i].y + AMIGO_ROBOT_Y_R, c);
+        }
+        amigo_status ts = amigo_tracker_step(&m->tkp, m->tk, m->t, rt, amigo_tracking_mesh_los, (void *)m->w->bvh, NULL);
+        if (ts < 0) {
+            m->track_failed = 1;
+            emit(m, 0, "mothership tracker failed: %s (tracking figures unavailable)", amigo_status_str(ts));
+        }
+        for (size_t i = 0; i < m->n; ++i) {
+            int adm = 0;
+            (void)amigo_link_budget_request(&m->lbp, &m->lb[2 * i + 1], m->t, AMIGO_MISSION_ESTIMATE_BYTES, &adm);
+        }
+        m->t_next_track += AMIGO_MISSION_TRACK_PERIOD_S;
     }
     m->t += m->sc.params.dt_s;
     size_t active = amigo_mission_n_active(m);
@@ -1353,5 +1406,23 @@ amigo_status amigo_mission_robot_route(const amigo_mission *m, size_t i, size_t 
     if (i >= m->n) return AMIGO_ERR_RANGE;
     *n_sites = m->r[i].n_sites;
     for (size_t k = 0; k < m->r[i].n_sites; ++k) amigo_v3_copy(sites_A_m[k], m->r[i].site[k]);
+    return AMIGO_OK;
+}
+
+amigo_status amigo_mission_tracking_figures(const amigo_mission *m, double *rms_position_error_m, double *visible_fraction)
+{
+    if (!m || !rms_position_error_m || !visible_fraction) return AMIGO_ERR_NULL;
+    if (m->track_failed) return AMIGO_ERR_STATE;
+    return amigo_tracker_figures(m->tk, rms_position_error_m, visible_fraction);
+}
+
+amigo_status amigo_mission_link_figures(const amigo_mission *m, double *max_bytes_per_s_per_robot, unsigned long *lost_commands)
+{
+    if (!m || !max_bytes_per_s_per_robot || !lost_commands) return AMIGO_ERR_NULL;
+    amigo_link_figures f;
+    amigo_status st = amigo_link_figures_compute(&m->lbp, m->lb, 2 * m->n, m->cmd_sent, m->cmd_recv, m->n, &f);
+    if (st < 0) return st;
+    *max_bytes_per_s_per_robot = f.max_bytes_per_s_per_robot;
+    *lost_commands = f.lost_commands;
     return AMIGO_OK;
 }

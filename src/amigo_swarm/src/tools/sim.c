@@ -108,7 +108,19 @@ static int write_summary(const char *path, const amigo_scenario *sc, const amigo
         for (size_t k = 0; k < s.n_landing; ++k) fprintf(f, "%s%.3f", k ? ", " : "", s.landing_errors_m[k]);
         fprintf(f, "], \"propellant_kg\": %.7f, \"uprighting_events\": %zu}", s.propellant_kg, s.uprighting_events);
     }
-    fprintf(f, "\n]}\n");
+    fprintf(f, "\n]");
+    double rms, vis, mb;
+    unsigned long lost;
+    if (amigo_mission_tracking_figures(m, &rms, &vis) >= 0) {
+        fprintf(f, ",\n\"tracking\": {\"rms_position_error_m\": ");
+        if (isfinite(rms)) fprintf(f, "%.4f", rms); else fprintf(f, "null");
+        fprintf(f, ", \"visible_fraction\": ");
+        if (isfinite(vis)) fprintf(f, "%.4f", vis); else fprintf(f, "null");
+        fprintf(f, "}");
+    }
+    if (amigo_mission_link_figures(m, &mb, &lost) >= 0)
+        fprintf(f, ",\n\"link\": {\"max_bytes_per_s_per_robot\": %.1f, \"lost_commands\": %lu}", mb, lost);
+    fprintf(f, "}\n");
     return fclose(f);
 }
 

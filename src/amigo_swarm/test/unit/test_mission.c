@@ -244,6 +244,19 @@ static void run_once(const char *t_max, rec *r, amigo_mission_robot_stats *stats
     ck_assert(amigo_mission_finished(m));
     ck_assert_int_eq(amigo_mission_step(m), AMIGO_INFO_EVENT); /* finished stays finished */
     if (stats) ck_assert_int_eq(amigo_mission_robot_stats_get(m, 0, stats), AMIGO_OK);
+    /* tracking and link figures (issue 8 item 6): a fraction, an error, a byte rate below the budget */
+    double rms = NAN, vis = NAN, mb = NAN;
+    unsigned long lost = 99;
+    ck_assert_int_eq(amigo_mission_tracking_figures(m, &rms, &vis), AMIGO_OK);
+    ck_assert(vis >= 0.0 && vis <= 1.0);
+    ck_assert(!(rms < 0.0));
+    ck_assert_int_eq(amigo_mission_link_figures(m, &mb, &lost), AMIGO_OK);
+    ck_assert(mb >= AMIGO_MISSION_TELEMETRY_BYTES && mb <= 256000.0 / 8.0);
+    ck_assert_uint_eq(lost, 0);
+    ck_assert_int_eq(amigo_mission_tracking_figures(NULL, &rms, &vis), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_mission_tracking_figures(m, NULL, &vis), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_mission_link_figures(NULL, &mb, &lost), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_mission_link_figures(m, &mb, NULL), AMIGO_ERR_NULL);
     /* negative statuses of the accessors */
     amigo_mission_sample s;
     ck_assert_int_eq(amigo_mission_robot_sample_get(m, 0, &s), AMIGO_OK);
