@@ -340,21 +340,34 @@ def main():
     L.append("# AMIGO mission report: %s\n" % summary.get("scenario", "?"))
     L.append("Simulated %.0f s (%.2f h) in %.1f s of wall time: %.0fx real time.\n" % (
         summary["sim_time_s"], summary["sim_time_s"] / 3600.0, summary["wall_time_s"], summary["realtime_factor"]))
+    if routes_doc:
+        L.append("Body %s; thrust %.0f uN per nozzle, Isp %.0f s (assumed), lockstep step %.2f s, seed %s; a site is "
+                 "reached when the robot rests upright within %.1f m of it.\n" % (
+                     routes_doc.get("body", "?"), 1e6 * routes_doc.get("thrust_n", float("nan")),
+                     routes_doc.get("isp_s", float("nan")), routes_doc.get("dt_s", float("nan")),
+                     routes_doc.get("seed", "?"), routes_doc.get("site_tolerance_m", float("nan"))))
     L.append("| robot | sites reached / planned | hops | landing errors [m] | propellant [g] | up-righting events |")
     L.append("|---|---|---|---|---|---|")
     for r in summary.get("robots", []):
         errs = ", ".join("%.2f" % e for e in r["landing_errors_m"]) or "-"
         L.append("| %s | %d / %d | %d | %s | %.3f | %d |" % (r["name"], r["sites_reached"], r["sites_planned"], r["hops"],
                                                           errs, 1e3 * r["propellant_kg"], r["uprighting_events"]))
-    for k in ("tracking", "link"):
-        if k in summary:
-            L.append("\n**%s**: %s" % (k, json.dumps(summary[k])))
+    if "tracking" in summary:
+        t = summary["tracking"]
+        L.append("\n**Mothership tracking** (EKF on bearing + range, line of sight on the mesh): RMS position error "
+                 "%s m, robot visible %s of the epochs." % (t.get("rms_position_error_m"),
+                                                             "%.0f %%" % (100 * t["visible_fraction"]) if t.get("visible_fraction") is not None else "?"))
+    if "link" in summary:
+        k = summary["link"]
+        L.append("\n**Link** (modelled traffic against the 256 kbit/s budget): max %.0f bytes/s per robot, %d lost commands." % (
+            k["max_bytes_per_s_per_robot"], k["lost_commands"]))
     L.append("")
     for title, fn in figs:
         L.append("## %s\n\n![%s](%s)\n" % (title, title, fn))
     if hop_figs:
         L.append("## Attitude during each hop (cf. the paper's Figures 11-12)\n")
-        L.append("Quaternion of the body relative to the landing site's surface frame (identity = landing attitude) "
+        L.append("Quaternion of the body relative to its current attitude target (identity = on target: the landing "
+                 "attitude after the launch burn, the local vertical after the braking hover, where the target steps) "
                  "and body rate relative to the asteroid, from the end of the launch burn to the first contact.\n")
         for name, fn in hop_figs:
             L.append("![%s](%s)\n" % (name, fn))

@@ -134,8 +134,10 @@ static int write_routes(const char *path, const amigo_scenario *sc, const amigo_
     json_str(f, sc->body.name);
     fprintf(f, ", \"shape\": ");
     json_str(f, sc->body.shape_path);
-    fprintf(f, ", \"units\": \"%s\", \"zero_based\": %d, \"robots\": [", sc->body.units == AMIGO_SHAPE_UNITS_KM ? "km" : "m",
-            sc->body.zero_based);
+    fprintf(f, ", \"units\": \"%s\", \"zero_based\": %d, \"thrust_n\": %g, \"isp_s\": %g, \"site_tolerance_m\": %g, "
+               "\"dt_s\": %g, \"seed\": %llu, \"robots\": [", sc->body.units == AMIGO_SHAPE_UNITS_KM ? "km" : "m",
+            sc->body.zero_based, sc->params.thrust_n, sc->params.isp_s, sc->params.site_tolerance_m, sc->params.dt_s,
+            (unsigned long long)sc->seed);
     for (size_t i = 0; i < sc->n_robots; ++i) {
         static double sites[AMIGO_SCENARIO_MAX_SITES + AMIGO_SCENARIO_MAX_POOL][3];
         size_t n = 0;
