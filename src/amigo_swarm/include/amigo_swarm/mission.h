@@ -19,9 +19,10 @@
  * - Launch attitude. The burn fires all 8 nozzles along body +z, so the robot must point +z along the
  *   burn direction first, but a robot resting on its cube cannot turn: the chip's largest torque
  *   (1.5e-6 N m) is below the gravity moment about a cube edge (m g 5 cm ~ 4e-6 N m). The runner
- *   therefore opens ORIENT with a lift-off burn: all nozzles for liftoff_s along the resting body +z
- *   (~ the normal), a pop-up of ~1-2 m and several hundred seconds of free flight in which the ASMC
- *   turns the robot to the launch attitude; should it come down first it lifts off again.
+ *   therefore opens ORIENT with a lift-off burn: all nozzles along the resting body +z (~ the normal)
+ *   for t_l = popup_apex_s g_n / a_T (apex popup_apex_s after the start, ~2-3 m up), and the ASMC turns
+ *   the robot to the launch attitude in that free flight (re-planned every 30 s for the state predicted
+ *   at the expected burn start); should it come down first it lifts off again (at most 4 times).
  * - Burn re-targeting. The launch burn therefore starts from a moving state above the surface, not
  *   from rest on it. At the start of BURN the runner solves for the burn vector (direction and
  *   duration at full thrust, flown as a finite burn at constant direction in asteroid_fixed) from the
@@ -30,12 +31,17 @@
  * - Gravity. Polyhedral gravity (polygrav.h) of the scenario's gravity mesh, linearised with its exact
  *   gradient H about the last evaluation point and re-evaluated whenever the robot moved more than
  *   gravity_refresh_m from it (0 = exact at every right-hand side).
- * - Landing. The coast target attitude is the site's surface frame tilted toward the predicted arrival
- *   velocity (body +z along -v, at most max_land_tilt = 25 deg from the normal, inside the cube's
- *   static tip angle atan(5 cm / 8.8 cm) = 30 deg), and a terminal braking burn (all nozzles, thrust
- *   3x the weight) cancels most of the arrival velocity before touchdown: at the 1e-4 m/s^2 gravity
- *   of these bodies a horizontal speed above a few mm/s tips the robot over its cube edge. After the
- *   first touchdown the chip stays quiet (its thrust, up to 60 uN, is close to the weight).
+ * - Landing (at the 1e-4 m/s^2 gravity of these bodies a horizontal speed above a few mm/s or a
+ *   one-corner impact tips the 10 cm cube under its 1 m sphere over its edge). Coast target: the site's
+ *   surface frame tilted toward the predicted arrival velocity (body +z along -v, <= 25 deg). Stage 0:
+ *   all nozzles (thrust ~3x the weight) when the robot is within the braking distance of a 10 m hover
+ *   height, while the velocity has a component against the thrust; up to two re-aimed trims (<= 45 deg)
+ *   cancel what is left across it. Stage 1: the target becomes the LOCAL VERTICAL (thrust collinear
+ *   with gravity, no drift on a slope), tilted toward -v by <= 15 deg above 3 m and 3 deg below, and a
+ *   final braking burn holds the descent at ~1 mm/s to touchdown. After the first touchdown the chip
+ *   stays quiet (its thrust, up to 60 uN, is close to the weight). Up-righting (sequencer UPRIGHT) is
+ *   MINIMAL GLUE until the CONTROL team's upright.h is committed: a lift-off along the current body +z,
+ *   then the ASMC to the local surface frame in flight, then settle again.
  * - Sleeping (Box2D style): a robot at rest in SCIENCE or DONE is not integrated (its state is an
  *   equilibrium in asteroid_fixed); it wakes when a burn is commanded.
  *
