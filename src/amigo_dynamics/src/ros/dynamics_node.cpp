@@ -48,6 +48,7 @@ struct SimRobot {
     Latest<amigo_msgs::WheelState> wheel_cmd;
     Latest<amigo_msgs::NozzleState> nozzle_cmd;
     bool stale = true;
+    bool step_ok = true;  // false after a failed step: nothing is published for the robot until one succeeds
     bool was_in_contact = false;
     uint32_t touchdowns = 0;
     double t_last_contact_s = -1e300;
@@ -307,6 +308,7 @@ private:
             if (sp < 0) {
                 diag_.core_error("terrain " + r.name, sp);
                 ROS_ERROR_THROTTLE(5.0, "dynamics: %s: terrain patch: %s", r.name.c_str(), amigo_status_str(sp));
+                r.step_ok = false;
                 continue;
             }
             r.w_local.terrain = terrain;
@@ -325,11 +327,13 @@ private:
                 ROS_ERROR_THROTTLE(5.0, "dynamics: %s: integrator: %s (%s)", r.name.c_str(), amigo_status_str(s),
                                    amigo_ode_last_error(r.ode.get()));
                 amigo_ode_reset(r.ode.get(), t_next, r.y);  // keep the clock; the state stays at its last good value
+                r.step_ok = false;
                 continue;
             }
             r.wheel_angle_rad = std::remainder(r.wheel_angle_rad + dt_s_ * 0.5 * (r.y[AMIGO_ROBOT_Y_WHEEL] + y[AMIGO_ROBOT_Y_WHEEL]),
                                                2.0 * M_PI);
             std::copy(y, y + AMIGO_ROBOT_NY, r.y);
+            r.step_ok = true;
         }
         t_s_ = t_next;
         ++n_steps_;
@@ -361,6 +365,7 @@ private:
         tfs.push_back(to_transform(t_N, q_NA, stamp, "asteroid_inertial", "asteroid_fixed"));
         for (auto &rp : robots_) {
             SimRobot &r = *rp;
+            if (!r.step_ok) continue;  // negative status: publish nothing
             amigo_robot_state st;
             amigo_robot_state_unpack(r.y, &st);
             amigo_robot_output out;
