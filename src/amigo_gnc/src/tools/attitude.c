@@ -7,8 +7,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/urdf_model.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/attsim.h"
+
+#ifndef AMIGO_URDF_FILE
+#define AMIGO_URDF_FILE "urdf/amigo.urdf"
+#endif
 
 static void usage(FILE *f)
 {
@@ -18,10 +23,11 @@ static void usage(FILE *f)
             "  thruster-chip and reaction-wheel model; target = identity (the landing site's surface frame).\n"
             "  q0 is scalar-last [x y z w] and is normalised (a warning when its norm is not 1); w0 in rad/s.\n"
             "options:\n"
-            "  --inertia Jxx,Jyy,Jzz[,Jxy,Jxz,Jyz]  plant inertia [kg m^2] (default: 1 kg cube + 1 m Mylar\n"
-            "                                       sphere: 0.026804,0.026804,0.010910)\n"
+            "  --urdf FILE         robot model: inertia about the CoM, wheel inertia and nozzle moment arms\n"
+            "                      are read from it through urdfdom (default " AMIGO_URDF_FILE ")\n"
+            "  --inertia Jxx,Jyy,Jzz[,Jxy,Jxz,Jyz]  plant inertia [kg m^2] (overrides the URDF's)\n"
             "  --thrust N          thrust per nozzle [N] (default 30e-6, the paper's text)\n"
-            "  --arms RIN,ROUT     nozzle moment arms [m] (default 0.015,0.035)\n"
+            "  --arms RIN,ROUT     nozzle moment arms [m] (overrides the URDF's)\n"
             "  --gains FILE        ASMC gains YAML (flat keys as in config/asmc.yaml)\n"
             "  --dt S              control / valve period [s] (default 0.5)\n"
             "  --h S               RK4 step [s] (default 0.25)\n"
@@ -141,14 +147,15 @@ int main(int argc, char **argv)
     double q0[4], w0[3], t_end = NAN;
     int have_q = 0, have_w = 0;
     long every = 1;
-    const char *gains = NULL;
+    const char *gains = NULL, *urdf = AMIGO_URDF_FILE;
+    int have_inertia = 0, have_arms = 0;
     double thrust = p.act.thrust_n, arms[2] = {p.act.r_inner_m, p.act.r_outer_m}, dt = p.asmc.dt_s, h = p.h_s;
     int stuck = -1;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { usage(stdout); return 0; }
         static const char *const known[] = {"--q0", "--w0", "--t-end", "--inertia", "--thrust", "--arms",
-                                            "--gains", "--dt", "--h", "--stuck", "--every"};
+                                            "--gains", "--dt", "--h", "--stuck", "--every", "--urdf"};
         int is_known = 0;
         for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k) is_known |= strcmp(a, known[k]) == 0;
         if (!is_known) { fprintf(stderr, "amigo_attitude: unknown option '%s'; see --help\n", a); return 2; }
@@ -172,10 +179,14 @@ int main(int argc, char **argv)
             double Jxy = n == 6 ? J[3] : 0.0, Jxz = n == 6 ? J[4] : 0.0, Jyz = n == 6 ? J[5] : 0.0;
             double M[9] = {J[0], Jxy, Jxz, Jxy, J[1], Jyz, Jxz, Jyz, J[2]};
             memcpy(p.body.J_B_kgm2, M, sizeof M);
+            have_inertia = 1;
         } else if (strcmp(a, "--thrust") == 0) {
             if (parse_num(v, &thrust) || !(thrust > 0.0)) { fprintf(stderr, "amigo_attitude: --thrust needs a positive force [N]\n"); return 2; }
         } else if (strcmp(a, "--arms") == 0) {
             if (parse_list(v, arms, 2, 2, &n)) { fprintf(stderr, "amigo_attitude: --arms needs RIN,ROUT [m]\n"); return 2; }
+            have_arms = 1;
+        } else if (strcmp(a, "--urdf") == 0) {
+            urdf = v;
         } else if (strcmp(a, "--gains") == 0) {
             gains = v;
         } else if (strcmp(a, "--dt") == 0) {
@@ -203,6 +214,28 @@ int main(int argc, char **argv)
     if (!(nq >= 0.5 && nq <= 2.0)) { fprintf(stderr, "amigo_attitude: --q0 norm %.6g is not near 1\n", nq); return 2; }
     if (fabs(nq - 1.0) > 1e-9) fprintf(stderr, "amigo_attitude: warning: q0 norm is %.6f, normalised\n", nq);
     if (gains && load_gains(gains, &p.asmc)) return 2;
+    if (!have_inertia || !have_arms) {
+        /* mass properties and nozzle geometry from the robot model (issue 2: from the URDF, not copied numbers) */
+        amigo_urdf_model m;
+        amigo_errbuf eb = {{0}};
+        amigo_status us = amigo_urdf_model_load_file(urdf, NULL, &m, &eb);
+        if (us != AMIGO_OK) {
+            fprintf(stderr, "amigo_attitude: cannot read the robot model %s: %s (%s); give --urdf, or --inertia and --arms\n",
+                    urdf, eb.msg[0] ? eb.msg : "", amigo_status_str(us));
+            return 2;
+        }
+        if (!have_inertia) {
+            memcpy(p.body.J_B_kgm2, m.J_C_B_kgm2, sizeof p.body.J_B_kgm2);
+            p.body.J_wheel_kgm2 = m.J_wheel_kgm2;
+            amigo_v3_copy(p.body.wheel_axis_B, m.wheel_axis_B);
+        }
+        if (!have_arms) {
+            /* moment arm about body x of the +x inner (0) and outer (1) nozzles (NozzleState.msg order),
+               relative to the centre of mass: thrust along +z at y gives torque y F about x */
+            arms[0] = fabs(m.r_nozzle_B_m[0][1] - m.r_CM_B_m[1]);
+            arms[1] = fabs(m.r_nozzle_B_m[1][1] - m.r_CM_B_m[1]);
+        }
+    }
     p.t_end_s = t_end;
     p.act.thrust_n = thrust;
     p.act.r_inner_m = arms[0];
