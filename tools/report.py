@@ -375,9 +375,9 @@ def main():
     L.append("## Landing errors\n\n![landing errors](landing_errors.png)\n")
     if mc:
         L.append("## Monte Carlo (%d runs)\n" % mc["runs"])
-        L.append("Success rate %.1f %%, landing error mean %.2f m / 95 %% %.2f m over %d landings, propellant per robot "
+        L.append("Runs in which every robot reached every site: %.1f %%; sites reached %.1f %% of those planned; landing error mean %.2f m / 95 %% %.2f m over %d landings, propellant per robot "
                  "mean %.3f g / 95 %% %.3f g. Dispersions: %s.\n" % (
-                     100 * mc["success_rate"], mc["landing_error_mean_m"], mc["landing_error_p95_m"], mc["n_landings"],
+                     100 * mc["success_rate"], 100 * mc.get("sites_reached_fraction", float("nan")), mc["landing_error_mean_m"], mc["landing_error_p95_m"], mc["n_landings"],
                      1e3 * mc["propellant_mean_kg"], 1e3 * mc["propellant_p95_kg"], json.dumps(mc["dispersions"])))
         L.append("![monte carlo](montecarlo.png)\n")
     ev = os.path.join(rd, "events.log")

@@ -242,6 +242,7 @@ int main(int argc, char **argv)
     double *props = malloc(sizeof(double) * (size_t)runs * sc.n_robots);
     size_t n_prop = 0;
     long n_success = 0;
+    size_t all_planned = 0, all_reached = 0;
     double sim_total = 0;
     FILE *runs_csv = NULL;
     char path[1200];
@@ -315,6 +316,8 @@ int main(int argc, char **argv)
             }
         }
         n_success += success;
+        all_planned += planned;
+        all_reached += reached;
         sim_total += amigo_mission_time(m);
         if (runs_csv)
             fprintf(runs_csv, "%ld,%llu,%d,%.1f,%zu,%zu,%zu,%.7f,%.3f\n", run, (unsigned long long)(sc.seed + (uint64_t)run),
@@ -347,18 +350,19 @@ int main(int argc, char **argv)
             fprintf(f, "{\"scenario\": ");
             json_str(f, sc.name);
             fprintf(f, ", \"runs\": %ld, \"success_rate\": %.4f, \"landing_error_mean_m\": %.4f, \"landing_error_p95_m\": %.4f, "
-                       "\"n_landings\": %zu, \"propellant_mean_kg\": %.7f, \"propellant_p95_kg\": %.7f, "
+                       "\"sites_reached_fraction\": %.4f, \"n_landings\": %zu, \"propellant_mean_kg\": %.7f, \"propellant_p95_kg\": %.7f, "
                        "\"sim_time_s\": %.1f, \"wall_time_s\": %.2f, \"realtime_factor\": %.1f, "
                        "\"dispersions\": {\"attitude_rad\": %g, \"inertia_frac\": %g, \"regolith_frac\": %g, "
                        "\"misalign_rad\": %g, \"nozzle_fail_prob\": %g}}\n",
-                    runs, (double)n_success / (double)runs, mean, p95, n_err, pm, pp95, sim_total, wall_all,
+                    runs, (double)n_success / (double)runs, mean, p95,
+                    all_planned ? (double)all_reached / (double)all_planned : 0.0, n_err, pm, pp95, sim_total, wall_all,
                     wall_all > 0 ? sim_total / wall_all : 0.0, sc.disp.attitude_rad, sc.disp.inertia_frac,
                     sc.disp.regolith_frac, sc.disp.misalign_rad, sc.disp.nozzle_fail_prob);
             fclose(f);
         }
-        fprintf(stderr, "\n[sim] Monte Carlo %ld runs: success %.1f %%, landing error mean %.2f m / 95 %% %.2f m (%zu landings), "
+        fprintf(stderr, "\n[sim] Monte Carlo %ld runs: success %.1f %% (sites %zu/%zu), landing error mean %.2f m / 95 %% %.2f m (%zu landings), "
                         "propellant per robot mean %.3f g / 95 %% %.3f g; %.0fx real time\n",
-                runs, 100.0 * (double)n_success / (double)runs, mean, p95, n_err, 1e3 * pm, 1e3 * pp95,
+                runs, 100.0 * (double)n_success / (double)runs, all_reached, all_planned, mean, p95, n_err, 1e3 * pm, 1e3 * pp95,
                 wall_all > 0 ? sim_total / wall_all : 0.0);
     }
     free(errs);
