@@ -421,6 +421,8 @@ typedef struct mrobot {
     double liftoff_t0, liftoff_end_t, liftoff_dur, n_launch[3], q_AS_launch[4], t_replan;
     /* sensing */
     int in_contact, touched, braking, contact_seen;
+    double a_T;    /* [m/s^2] burn acceleration of this robot (6 nozzles with a failed one: symmetric set) */
+    int stuck;     /* nozzle stuck closed (dispersion), -1 none */
     double v_n;
     int land_stage, brake_events, trims;
     double altitude_m, att_err, speed, rate, tilt, n_ground[3];
@@ -638,8 +640,8 @@ static void plan_leg(amigo_mission *m, mrobot *r)
     /* pop-up: lift-off burn along the resting body +z (~ the normal) sized so that the apex comes
      * popup_apex_s after the start: t_l a_T / g_n = popup_apex_s */
     double g_n = fmax(-amigo_v3_dot(geff, cur.n_A), 0.2 * g);
-    r->liftoff_dur = fmin(fmax(P->popup_apex_s * g_n / m->a_T, 10.0), 600.0);
-    double a_net = m->a_T - g_n, v_l = a_net * r->liftoff_dur;
+    r->liftoff_dur = fmin(fmax(P->popup_apex_s * g_n / r->a_T, 10.0), 600.0);
+    double a_net = r->a_T - g_n, v_l = a_net * r->liftoff_dur;
     double h_apex = 0.5 * a_net * r->liftoff_dur * r->liftoff_dur + v_l * v_l / (2.0 * g_n);
     amigo_v3_copy(r->n_launch, cur.n_A);
     double x_apex[3];
@@ -654,7 +656,7 @@ static void plan_leg(amigo_mission *m, mrobot *r)
     for (int attempt = 0; attempt < 4; ++attempt, f *= 1.25) {
         double tof = f * sqrt(2.0 * fmax(D, 0.5) / g);
         amigo_mission_burn_plan bp;
-        amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, x, v0, r->aim, m->a_T, tof, 10.0, 0.25, 8, &bp);
+        amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, x, v0, r->aim, r->a_T, tof, 10.0, 0.25, 8, &bp);
         if (st < 0) {
             emit(m, r->index, "plan: leg to [%.2f, %.2f, %.2f] failed (%s), tof %.0f s", r->aim[0], r->aim[1],
                  r->aim[2], amigo_status_str(st), tof);
@@ -692,11 +694,11 @@ static void replan_orient(amigo_mission *m, mrobot *r)
     r->t_replan = m->t;
     double tau = 10.0 + r->att_err / 2e-3;
     double y[AMIGO_ORBIT_N_STM], zero[3] = { 0, 0, 0 };
-    m->plan.a_T = m->a_T;
+    m->plan.a_T = r->a_T;
     m->plan.gc.valid = 0;
     if (plan_fly(&m->plan, m->plan_ode, 10.0, r->y + AMIGO_ROBOT_Y_R, r->y + AMIGO_ROBOT_Y_V, zero, tau, y) < 0) return;
     amigo_mission_burn_plan bp;
-    amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, y, y + 3, r->aim, m->a_T, r->tof_nom, 10.0, 0.25, 8, &bp);
+    amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, y, y + 3, r->aim, r->a_T, r->tof_nom, 10.0, 0.25, 8, &bp);
     if (st < 0) return;
     double qn[4];
     launch_attitude(r->q_AS_launch, r->n_launch, bp.burn_dir_A, qn);
@@ -727,7 +729,7 @@ static void start_burn(amigo_mission *m, mrobot *r)
 {
     const double *x = r->y + AMIGO_ROBOT_Y_R, *v = r->y + AMIGO_ROBOT_Y_V;
     amigo_mission_burn_plan bp;
-    amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, x, v, r->aim, m->a_T, r->tof_nom, 5.0, 0.05, 12, &bp);
+    amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, x, v, r->aim, r->a_T, r->tof_nom, 5.0, 0.05, 12, &bp);
     double zB[3] = { 0, 0, 1 }, zA[3];
     amigo_q_rotate(zA, r->y + AMIGO_ROBOT_Y_Q, zB);
     r->burn_t0 = m->t;
@@ -745,7 +747,7 @@ static void start_burn(amigo_mission *m, mrobot *r)
             tilted_frame(q_AS, sp.n_A, bp.landing_v_A_mps, 25.0 * AMIGO_PI / 180.0, r->q_site);
     }
     double along = amigo_v3_dot(bp.dv_A_mps, zA);
-    r->burn_s = fmax(0.0, along) / m->a_T;
+    r->burn_s = fmax(0.0, along) / r->a_T;
     double off = acos(fmax(-1.0, fmin(1.0, amigo_v3_dot(bp.burn_dir_A, zA))));
     emit(m, r->index, "hop %zu launched: burn %.1f s (dv %.4f m/s), body z %.2f deg off the re-targeted direction, "
          "altitude %.2f m, coast %.0f s", r->st.hops, r->burn_s, amigo_v3_norm(bp.dv_A_mps), off * 180.0 / AMIGO_PI,
@@ -800,7 +802,7 @@ static int brake_now(const amigo_mission *m, mrobot *r)
         if (!(r->v_n < -v_td)) return 0;
         amigo_field_sample fs0;
         if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || lin_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs0) < 0) return 0;
-        double a_eff = m->a_T * c_opp - fmax(0.0, amigo_v3_dot(fs0.g_A_mps2, vhat));
+        double a_eff = r->a_T * c_opp - fmax(0.0, amigo_v3_dot(fs0.g_A_mps2, vhat));
         if (!(a_eff > 1e-6)) return 0;
         double d_vert = (sp * sp - v_td * v_td) / (2.0 * a_eff) * (-r->v_n / sp);
         double h0 = r->altitude_m - m->h_rest - h_stop;
@@ -817,7 +819,7 @@ static int brake_now(const amigo_mission *m, mrobot *r)
     amigo_v3_cross(wwr, m->w->omega_AN_A, wr);
     amigo_v3_sub(geff, fs.g_A_mps2, wwr);
     double g_n = -amigo_v3_dot(geff, n);
-    double a_net = m->a_T * cosz - g_n;
+    double a_net = r->a_T * cosz - g_n;
     if (!(a_net > 1e-6)) return 0;
     double h = r->altitude_m - m->h_rest - h_stop;
     double d_brake = (r->v_n * r->v_n - v_td * v_td) / (2.0 * a_net);
@@ -1035,11 +1037,14 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         }
     }
     (void)amigo_actuators_submit(&r->ap, &r->as, &cmd);
+    const int pair = r->stuck >= 0 && cmd.mode == AMIGO_ACTUATORS_MODE_HOP_BURN ? (r->stuck ^ 2) : -1;
+    if (pair >= 0) amigo_actuators_set_stuck_closed(&r->ap, &r->as, (unsigned)pair, 1);
     amigo_actuators_input ain;
     ain.t_s = t;
     ain.wheel_speed_radps = r->y[AMIGO_ROBOT_Y_WHEEL];
     amigo_actuators_output aout;
     st = amigo_actuators_step(&r->ap, &r->as, &ain, &aout);
+    if (pair >= 0) amigo_actuators_set_stuck_closed(&r->ap, &r->as, (unsigned)pair, 0);
     if (st < 0) return st;
     int firing = 0;
     for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) {
@@ -1221,7 +1226,11 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         if (st >= 0) st = amigo_asmc_params_validate(&r->cp);
         if (st < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, st, "mission: robot %s parameters invalid", sr->name); }
         amigo_actuators_init(&r->ap, &r->as);
-        if (stuck != 0xffu) amigo_actuators_set_stuck_closed(&r->ap, &r->as, stuck, 1);
+        r->stuck = -1;
+        if (stuck != 0xffu) {
+            amigo_actuators_set_stuck_closed(&r->ap, &r->as, stuck, 1);
+            r->stuck = (int)stuck;
+        }
         amigo_asmc_init(&r->cp, &r->cs);
         r->sqp = amigo_seq_params_default();
         r->sqp.science_dwell_s = P->dwell_s;
@@ -1255,6 +1264,12 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
             for (int k = 0; k < AMIGO_ROBOT_N_NOZZLES; ++k) Ftot += P->thrust_n;
             m->a_T = Ftot / r->p.mass_kg;
         }
+        /* a failed nozzle: burns use the symmetric set (its opposite closed too), 6 of 8 nozzles, so
+         * that the burn makes no torque (the chip has no x/y authority while all nozzles fire) */
+        r->a_T = r->stuck >= 0 ? m->a_T * 6.0 / 8.0 : m->a_T;
+        if (r->stuck >= 0)
+            emit(m, i, "dispersion: nozzle %d (%s) stuck closed; burns use 6 nozzles", r->stuck,
+                 amigo_actuators_nozzle_name((unsigned)r->stuck));
         amigo_surface_point sp;
         double q_AS[4];
         amigo_surface_frame(w->bvh, sr->start_A_m, q_AS, &sp);
