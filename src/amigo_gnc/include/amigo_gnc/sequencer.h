@@ -99,6 +99,13 @@ typedef struct amigo_seq_params {
     int upright_max_attempts;     /**< [-] >= 1 */
     double science_dwell_s;       /**< [s] >= 0 */
     double propellant_reserve_kg; /**< [kg] below this no new hop starts, >= 0 */
+    double liftoff_burn_s;        /**< [s] lift-off burn (all nozzles along the current body +z) that opens
+                                       ORIENT when the robot is in contact and not yet oriented, and UPRIGHT
+                                       when it is in contact and tilted beyond tilt_ok_rad; re-armed whenever
+                                       it is in contact again in those states. A robot resting on its cube cannot turn
+                                       (the chip's 1.5e-6 N m is below the gravity moment about a cube edge,
+                                       ~3e-6 N m on Itokawa): it turns in the free flight after the lift-off.
+                                       0 = no lift-off (the original machine), >= 0. Default 0. */
 } amigo_seq_params;
 
 /** Inputs of one step (the latest values; booleans 0/1). */
@@ -134,6 +141,8 @@ typedef struct amigo_seq_state {
     int upright_attempts;         /**< [-] attempts at the current site */
     long hops_done;               /**< [-] completed hops (science dwell finished) */
     long n_transitions;           /**< [-] transitions so far */
+    double t_liftoff_end_s;       /**< [s] end of the running lift-off burn (NAN: none) */
+    long liftoffs;                /**< [-] lift-off burns started so far */
 } amigo_seq_state;
 
 /** Step output. */
@@ -167,6 +176,33 @@ amigo_status amigo_seq_reset(const amigo_seq_params *p, amigo_seq_state *s);
  */
 amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const amigo_seq_input *in,
                             amigo_seq_output *out);
+
+/**
+ * Launch attitude: the smallest rotation of the current attitude that puts body +z along the burn
+ * direction (the hop burn fires all nozzles along body +z): q_AT = q_rot q_AB with q_rot the shortest
+ * arc from R_AB e_z to dir_A (for dir_A antiparallel to body +z: a half turn about body +x).
+ * @param q_AB   [-] current attitude, body -> asteroid_fixed, scalar last (normalised here)
+ * @param dir_A  [-] burn direction in asteroid_fixed (normalised here, non-zero)
+ * @param q_AT   [-] target attitude T -> asteroid_fixed, unit, scalar last
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_RANGE (zero quaternion or direction)
+ */
+amigo_status amigo_seq_launch_attitude(const double q_AB[4], const double dir_A[3], double q_AT[4]);
+
+/**
+ * Attitude error: the rotation angle of q_TB = q_AT^* q_AB, in [0, pi] (shortest way, sign of q ignored).
+ * @param q_AB [-] attitude, @param q_AT [-] target (both normalised here)
+ * @param err_rad [rad] output
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_RANGE (zero quaternion)
+ */
+amigo_status amigo_seq_attitude_error(const double q_AB[4], const double q_AT[4], double *err_rad);
+
+/**
+ * Tilt: the angle between body +z (R_AB e_z) and the outward surface normal n_A, in [0, pi].
+ * @param q_AB [-] attitude (normalised here), @param n_A [-] normal in asteroid_fixed (normalised here)
+ * @param tilt_rad [rad] output
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_RANGE (zero quaternion or normal)
+ */
+amigo_status amigo_seq_tilt(const double q_AB[4], const double n_A[3], double *tilt_rad);
 
 /** @return the state's name ("idle", ...), "?" when unknown. */
 const char *amigo_seq_state_name(amigo_seq_state_id id);

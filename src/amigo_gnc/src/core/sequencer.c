@@ -25,6 +25,7 @@ amigo_seq_params amigo_seq_params_default(void)
     p.upright_max_attempts = 3;
     p.science_dwell_s = 600.0;
     p.propellant_reserve_kg = 5e-4;
+    p.liftoff_burn_s = 0.0;        /* off: the original machine (the batch runner has its own lift-off) */
     return p;
 }
 
@@ -39,7 +40,8 @@ amigo_status amigo_seq_params_validate(const amigo_seq_params *p)
         !pos(p->coast_timeout_s) || !pos(p->rest_speed_mps) || !pos(p->rest_rate_radps) ||
         !nonneg(p->settle_hold_s) || !pos(p->tilt_max_rad) || p->tilt_max_rad > AMIGO_PI ||
         !pos(p->tilt_ok_rad) || p->tilt_ok_rad > p->tilt_max_rad || !pos(p->upright_timeout_s) ||
-        p->upright_max_attempts < 1 || !nonneg(p->science_dwell_s) || !nonneg(p->propellant_reserve_kg))
+        p->upright_max_attempts < 1 || !nonneg(p->science_dwell_s) || !nonneg(p->propellant_reserve_kg) ||
+        !nonneg(p->liftoff_burn_s))
         return AMIGO_ERR_PARAM;
     return AMIGO_OK;
 }
@@ -52,6 +54,7 @@ amigo_status amigo_seq_init(const amigo_seq_params *p, amigo_seq_state *s)
     memset(s, 0, sizeof *s);
     s->id = AMIGO_SEQ_IDLE;
     s->t_cond_s = NAN;
+    s->t_liftoff_end_s = NAN;
     return AMIGO_OK;
 }
 
@@ -115,6 +118,16 @@ amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const
     const int low_prop = in->propellant_kg < p->propellant_reserve_kg;
     amigo_seq_state_id to = n.id;
     amigo_seq_reason why = AMIGO_SEQ_R_NONE;
+    /* lift-off burn (see sequencer.h): in ORIENT while not oriented, in UPRIGHT while tilted, started
+       whenever the robot is in contact and none runs; the running one ends at t_liftoff_end_s */
+    if (!isnan(n.t_liftoff_end_s) && t >= n.t_liftoff_end_s) n.t_liftoff_end_s = NAN;
+    if (p->liftoff_burn_s > 0.0 && isnan(n.t_liftoff_end_s) && in->in_contact &&
+        ((n.id == AMIGO_SEQ_ORIENT && in->att_error_rad > p->orient_tol_rad) ||
+         (n.id == AMIGO_SEQ_UPRIGHT && in->tilt_rad > p->tilt_ok_rad))) {
+        n.t_liftoff_end_s = t + p->liftoff_burn_s;
+        n.liftoffs++;
+    }
+    const int lifting = !isnan(n.t_liftoff_end_s);
 
     switch (n.id) {
     case AMIGO_SEQ_IDLE:
@@ -130,7 +143,7 @@ amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const
         break;
     case AMIGO_SEQ_ORIENT:
         if (low_prop) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_LOW_PROPELLANT; }
-        else if (held(&n, in->att_error_rad <= p->orient_tol_rad && in->rate_radps <= p->orient_rate_tol_radps, t,
+        else if (held(&n, !lifting && in->att_error_rad <= p->orient_tol_rad && in->rate_radps <= p->orient_rate_tol_radps, t,
                       p->orient_hold_s)) { to = AMIGO_SEQ_BURN; why = AMIGO_SEQ_R_ORIENTED; }
         else if (age > p->orient_timeout_s) { to = AMIGO_SEQ_IDLE; why = AMIGO_SEQ_R_ORIENT_TIMEOUT; }
         break;
@@ -182,10 +195,68 @@ amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const
         n.id = to;
         n.t_entry_s = t;
         n.t_cond_s = NAN;
+        n.t_liftoff_end_s = NAN;  /* a lift-off belongs to its state */
         n.n_transitions++;
     }
     outputs_for(n.id, &o);
+    if (!isnan(n.t_liftoff_end_s) && (n.id == AMIGO_SEQ_ORIENT || n.id == AMIGO_SEQ_UPRIGHT))
+        o.actuation = AMIGO_SEQ_ACT_HOP_BURN;
     *s = n;
     *out = o;
     return o.transitioned ? AMIGO_INFO_EVENT : AMIGO_OK;
+}
+
+static int q_ok(const double q[4]) { return isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]) && isfinite(q[3]); }
+
+amigo_status amigo_seq_launch_attitude(const double q_AB[4], const double dir_A[3], double q_AT[4])
+{
+    if (q_AB == NULL || dir_A == NULL || q_AT == NULL) return AMIGO_ERR_NULL;
+    if (!q_ok(q_AB) || !amigo_v3_isfinite(dir_A)) return AMIGO_ERR_NONFINITE;
+    double q[4] = {q_AB[0], q_AB[1], q_AB[2], q_AB[3]}, d[3] = {dir_A[0], dir_A[1], dir_A[2]};
+    if (!(amigo_q_normalize(q) > 0.0) || !(amigo_v3_normalize(d) > 0.0)) return AMIGO_ERR_RANGE;
+    const double ez[3] = {0.0, 0.0, 1.0};
+    double z_A[3], axis[3], qr[4];
+    amigo_q_rotate(z_A, q, ez);
+    amigo_v3_cross(axis, z_A, d);
+    const double c = amigo_v3_dot(z_A, d);
+    if (c < -1.0 + 1e-12) {  /* antiparallel: half turn about body +x (any axis normal to z works) */
+        const double ex[3] = {1.0, 0.0, 0.0};
+        amigo_q_rotate(axis, q, ex);
+        qr[0] = axis[0]; qr[1] = axis[1]; qr[2] = axis[2]; qr[3] = 0.0;
+    } else {  /* shortest arc: q = [z x d, 1 + z.d] normalised (half-angle form) */
+        qr[0] = axis[0]; qr[1] = axis[1]; qr[2] = axis[2]; qr[3] = 1.0 + c;
+    }
+    amigo_q_normalize(qr);
+    double out[4];
+    amigo_q_mul(out, qr, q);
+    amigo_q_normalize(out);
+    for (int i = 0; i < 4; ++i) q_AT[i] = out[i];
+    return AMIGO_OK;
+}
+
+amigo_status amigo_seq_attitude_error(const double q_AB[4], const double q_AT[4], double *err_rad)
+{
+    if (q_AB == NULL || q_AT == NULL || err_rad == NULL) return AMIGO_ERR_NULL;
+    if (!q_ok(q_AB) || !q_ok(q_AT)) return AMIGO_ERR_NONFINITE;
+    double a[4] = {q_AB[0], q_AB[1], q_AB[2], q_AB[3]}, b[4] = {q_AT[0], q_AT[1], q_AT[2], q_AT[3]}, bc[4], e[4];
+    if (!(amigo_q_normalize(a) > 0.0) || !(amigo_q_normalize(b) > 0.0)) return AMIGO_ERR_RANGE;
+    amigo_q_conj(bc, b);
+    amigo_q_mul(e, bc, a);
+    const double v = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    *err_rad = 2.0 * atan2(v, fabs(e[3]));  /* accurate near 0 and pi, unlike acos */
+    return AMIGO_OK;
+}
+
+amigo_status amigo_seq_tilt(const double q_AB[4], const double n_A[3], double *tilt_rad)
+{
+    if (q_AB == NULL || n_A == NULL || tilt_rad == NULL) return AMIGO_ERR_NULL;
+    if (!q_ok(q_AB) || !amigo_v3_isfinite(n_A)) return AMIGO_ERR_NONFINITE;
+    double q[4] = {q_AB[0], q_AB[1], q_AB[2], q_AB[3]}, n[3] = {n_A[0], n_A[1], n_A[2]};
+    if (!(amigo_q_normalize(q) > 0.0) || !(amigo_v3_normalize(n) > 0.0)) return AMIGO_ERR_RANGE;
+    const double ez[3] = {0.0, 0.0, 1.0};
+    double z_A[3], x[3];
+    amigo_q_rotate(z_A, q, ez);
+    amigo_v3_cross(x, z_A, n);
+    *tilt_rad = atan2(amigo_v3_norm(x), amigo_v3_dot(z_A, n));
+    return AMIGO_OK;
 }

@@ -1,13 +1,18 @@
 /* Tests of sequencer.h: the hop state machine. Reference: the transition table in sequencer.h.
  * Each scenario drives the inputs step by step and checks the exact sequence of (from, to, reason)
  * events and the outputs per state; timers are checked at their thresholds (one step before / at).
- * No floating-point tolerances: the machine only compares inputs with thresholds. */
+ * No floating-point tolerances: the machine only compares inputs with thresholds.
+ * The attitude helpers (launch attitude, attitude error, tilt) are checked against closed forms
+ * (rotations by known angles about known axes) to 1e-12 rad / 1e-12 (a few ulps of the unit-quaternion
+ * arithmetic on O(1) values; the results are exact rotations, so any real error is O(1)). */
 #include <check.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "amigo_gnc/sequencer.h"
+
+#define AMIGO_PI_TEST 3.14159265358979323846
 
 typedef struct rec {
     amigo_seq_event ev[64];
@@ -264,7 +269,7 @@ START_TEST(names_params_and_negative_statuses)
     amigo_seq_params p = amigo_seq_params_default();
     ck_assert_int_eq(amigo_seq_params_validate(&p), AMIGO_OK);
     ck_assert_int_eq(amigo_seq_params_validate(NULL), AMIGO_ERR_NULL);
-    for (int c = 0; c < 10; ++c) {
+    for (int c = 0; c < 11; ++c) {
         amigo_seq_params q = amigo_seq_params_default();
         switch (c) {
         case 0: q.plan_timeout_s = 0; break;
@@ -276,6 +281,7 @@ START_TEST(names_params_and_negative_statuses)
         case 6: q.science_dwell_s = -1; break;
         case 7: q.propellant_reserve_kg = -1; break;
         case 8: q.rest_speed_mps = 0; break;
+        case 9: q.liftoff_burn_s = -1.0; break;
         default: q.burn_timeout_s = INFINITY; break;
         }
         ck_assert_msg(amigo_seq_params_validate(&q) == AMIGO_ERR_PARAM, "case %d", c);
@@ -318,6 +324,149 @@ START_TEST(names_params_and_negative_statuses)
 }
 END_TEST
 
+
+/* Lift-off (liftoff_burn_s > 0): ORIENT in contact and not oriented -> HOP_BURN for liftoff_burn_s,
+   no orient hold while lifting, re-armed on the next contact; UPRIGHT in contact and tilted -> lift-off. */
+START_TEST(liftoff_in_orient_and_upright)
+{
+    amigo_seq_params p = amigo_seq_params_default();
+    p.liftoff_burn_s = 60.0;
+    amigo_seq_state s;
+    ck_assert_int_eq(amigo_seq_init(&p, &s), AMIGO_OK);
+    rec r = {.n = 0};
+    amigo_seq_input in = base_input(0.0);
+    in.in_contact = 1;
+    in.have_target = 1;
+    step(&p, &s, &in, &r);               /* IDLE -> PLAN */
+    in.t_s = 1.0; in.plan_ready = 1;
+    amigo_seq_output o = step(&p, &s, &in, &r);  /* PLAN -> ORIENT */
+    ck_assert_int_eq(o.state, AMIGO_SEQ_ORIENT);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_ATTITUDE);
+    in.t_s = 2.0; in.plan_ready = 0;     /* in contact, error 1 rad > tol: lift-off starts */
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_HOP_BURN);
+    ck_assert_int_eq(o.target, AMIGO_SEQ_TGT_LAUNCH);
+    ck_assert_int_eq(s.liftoffs, 1);
+    in.in_contact = 0; in.att_error_rad = 0.0; in.rate_radps = 0.0;  /* airborne and oriented while lifting */
+    for (double t = 3.0; t < 62.0; t += 1.0) {
+        in.t_s = t;
+        o = step(&p, &s, &in, &r);
+        ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_HOP_BURN);
+        ck_assert_int_eq(o.state, AMIGO_SEQ_ORIENT);   /* no hold counted during the lift-off */
+    }
+    in.t_s = 62.0;                       /* lift-off over at 2 + 60 */
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_ATTITUDE);
+    in.t_s = 71.9;
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_ORIENT);  /* held 9.9 s < orient_hold_s */
+    in.att_error_rad = 1.0; in.in_contact = 1; in.t_s = 80.0;   /* came down unturned: lift-off again */
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_HOP_BURN);
+    ck_assert_int_eq(s.liftoffs, 2);
+    in.in_contact = 0; in.att_error_rad = 0.0;
+    for (double t = 81.0; t <= 150.0; t += 1.0) { in.t_s = t; o = step(&p, &s, &in, &r); }
+    ck_assert_int_eq(o.state, AMIGO_SEQ_BURN);    /* 140 + hold 10 */
+    expect(&r, 2, AMIGO_SEQ_ORIENT, AMIGO_SEQ_BURN, AMIGO_SEQ_R_ORIENTED);
+    ck_assert(r.ev[2].t_s == 150.0);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_HOP_BURN);
+    /* straight to a tipped rest: BURN -> COAST -> TOUCHDOWN -> SETTLE -> UPRIGHT */
+    in.burn_done = 1; in.t_s = 151.0; step(&p, &s, &in, &r);
+    in.burn_done = 0; in.in_contact = 1; in.t_s = 152.0; step(&p, &s, &in, &r);
+    in.speed_mps = 0.0; in.rate_radps = 0.0; in.tilt_rad = 1.0; in.t_s = 153.0; step(&p, &s, &in, &r);
+    in.t_s = 153.0 + p.settle_hold_s; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_UPRIGHT);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_UPRIGHT);  /* no lift-off in the transition step */
+    in.t_s += 1.0; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_HOP_BURN);
+    ck_assert_int_eq(o.target, AMIGO_SEQ_TGT_SITE);
+    ck_assert_int_eq(s.liftoffs, 3);
+    const double t_end = in.t_s + p.liftoff_burn_s;
+    in.in_contact = 0; in.speed_mps = 0.01;
+    in.t_s = t_end - 0.5; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_HOP_BURN);
+    in.t_s = t_end; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_UPRIGHT);
+    in.in_contact = 1; in.tilt_rad = 0.05; in.speed_mps = 0.0; in.t_s += 1.0;  /* down upright: no lift-off */
+    o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_SETTLE);
+    ck_assert_int_eq(s.liftoffs, 3);
+    /* liftoff_burn_s = 0: the original machine never lifts off */
+    amigo_seq_params q = amigo_seq_params_default();
+    ck_assert(q.liftoff_burn_s == 0.0);
+    amigo_seq_init(&q, &s);
+    r.n = 0;
+    in = base_input(0.0); in.in_contact = 1; in.have_target = 1;
+    step(&q, &s, &in, &r);
+    in.t_s = 1.0; in.plan_ready = 1; step(&q, &s, &in, &r);
+    in.t_s = 2.0; o = step(&q, &s, &in, &r);
+    ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_ATTITUDE);
+    ck_assert_int_eq(s.liftoffs, 0);
+}
+END_TEST
+
+static int close_to(double x, double ref, double tol) { return fabs(x - ref) <= tol; }
+
+START_TEST(attitude_helpers)
+{
+    const double id[4] = {0, 0, 0, 1};
+    /* launch attitude from identity to a direction 0.3 rad from +z in the x-z plane: rotation by 0.3
+       about +y; error between them 0.3, tilt of the result to +z 0.3 */
+    const double d[3] = {sin(0.3) * 2.0, 0.0, cos(0.3) * 2.0};   /* not normalised on purpose */
+    double q[4], e = -1, tl = -1;
+    ck_assert_int_eq(amigo_seq_launch_attitude(id, d, q), AMIGO_OK);
+    ck_assert(close_to(q[0], 0.0, 1e-12) && close_to(q[1], sin(0.15), 1e-12) && close_to(q[2], 0.0, 1e-12) &&
+              close_to(q[3], cos(0.15), 1e-12));
+    ck_assert_int_eq(amigo_seq_attitude_error(id, q, &e), AMIGO_OK);
+    ck_assert(close_to(e, 0.3, 1e-12));
+    const double nz[3] = {0, 0, 3.0};
+    ck_assert_int_eq(amigo_seq_tilt(q, nz, &tl), AMIGO_OK);
+    ck_assert(close_to(tl, 0.3, 1e-12));
+    /* from a yawed attitude (0.7 rad about z) to body z's own direction: unchanged (no yaw added) */
+    const double qy[4] = {0, 0, sin(0.35), cos(0.35)};
+    ck_assert_int_eq(amigo_seq_launch_attitude(qy, nz, q), AMIGO_OK);
+    for (int i = 0; i < 4; ++i) ck_assert(close_to(q[i], qy[i], 1e-12));
+    /* antiparallel: half turn, error pi, tilt of the result to -z 0 */
+    const double mz[3] = {0, 0, -1};
+    ck_assert_int_eq(amigo_seq_launch_attitude(id, mz, q), AMIGO_OK);
+    ck_assert_int_eq(amigo_seq_attitude_error(id, q, &e), AMIGO_OK);
+    ck_assert(close_to(e, AMIGO_PI_TEST, 1e-12));
+    ck_assert_int_eq(amigo_seq_tilt(q, mz, &tl), AMIGO_OK);
+    ck_assert(close_to(tl, 0.0, 1e-7));   /* atan2 of a ~1e-16 cross product: exact to rounding */
+    ck_assert_int_eq(amigo_seq_tilt(id, mz, &tl), AMIGO_OK);
+    ck_assert(close_to(tl, AMIGO_PI_TEST, 1e-12));
+    /* error ignores the quaternion sign; non-unit inputs are normalised */
+    const double qn[4] = {0, 0, -2 * sin(0.35), -2 * cos(0.35)};
+    ck_assert_int_eq(amigo_seq_attitude_error(qy, qn, &e), AMIGO_OK);
+    ck_assert(close_to(e, 0.0, 1e-7));
+    ck_assert_int_eq(amigo_seq_attitude_error(id, qy, &e), AMIGO_OK);
+    ck_assert(close_to(e, 0.7, 1e-12));
+    /* negative statuses; outputs untouched */
+    const double zq[4] = {0, 0, 0, 0}, zv[3] = {0, 0, 0}, nq[4] = {NAN, 0, 0, 1}, nv[3] = {0, NAN, 1};
+    double keep[4] = {7, 7, 7, 7}, ke = 7;
+    ck_assert_int_eq(amigo_seq_launch_attitude(NULL, d, keep), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_launch_attitude(id, NULL, keep), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_launch_attitude(id, d, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_launch_attitude(nq, d, keep), AMIGO_ERR_NONFINITE);
+    ck_assert_int_eq(amigo_seq_launch_attitude(id, nv, keep), AMIGO_ERR_NONFINITE);
+    ck_assert_int_eq(amigo_seq_launch_attitude(zq, d, keep), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_seq_launch_attitude(id, zv, keep), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_seq_attitude_error(NULL, id, &ke), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_attitude_error(id, NULL, &ke), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_attitude_error(id, id, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_attitude_error(nq, id, &ke), AMIGO_ERR_NONFINITE);
+    ck_assert_int_eq(amigo_seq_attitude_error(id, zq, &ke), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_seq_tilt(NULL, nz, &ke), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_tilt(id, NULL, &ke), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_tilt(id, nz, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_seq_tilt(id, nv, &ke), AMIGO_ERR_NONFINITE);
+    ck_assert_int_eq(amigo_seq_tilt(zq, nz, &ke), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_seq_tilt(id, zv, &ke), AMIGO_ERR_RANGE);
+    for (int i = 0; i < 4; ++i) ck_assert(keep[i] == 7);
+    ck_assert(ke == 7);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("sequencer");
@@ -325,6 +474,8 @@ int main(void)
     tcase_add_test(tc, full_hop_with_bounce_tip_and_upright);
     tcase_add_test(tc, failures_timeouts_and_retries);
     tcase_add_test(tc, names_params_and_negative_statuses);
+    tcase_add_test(tc, liftoff_in_orient_and_upright);
+    tcase_add_test(tc, attitude_helpers);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
