@@ -112,6 +112,9 @@ typedef struct amigo_scenario_params {
     double site_surface_tol_m;/**< [m] a site must lie within this of the surface, > 0 (default 5) */
     double upright_tilt_rad;  /**< [rad] at rest, tipped when body z is further than this from the normal (default 0.6) */
     double csv_every_s;       /**< [s] CSV sample period, >= dt (default 5) */
+    int upright_mode;         /**< [-] 0: pop-up glue (lift-off along body +z, ASMC in flight); 1: the
+                                   up-righting controller of amigo_gnc/upright.h (eq 47) on both chip
+                                   axes while in contact (default 0) */
 } amigo_scenario_params;
 
 /** Monte Carlo dispersions (the `dispersions:` mapping). Each run draws from them with its own seed. */

@@ -17,6 +17,7 @@
 #include "amigo_gnc/actuators.h"
 #include "amigo_gnc/asmc.h"
 #include "amigo_gnc/sequencer.h"
+#include "amigo_gnc/upright.h"
 #include "amigo_swarm/coord.h"
 #include "amigo_swarm/link_budget.h"
 #include "amigo_swarm/tracker.h"
@@ -421,6 +422,8 @@ typedef struct mrobot {
     double liftoff_t0, liftoff_end_t, liftoff_dur, n_launch[3], q_AS_launch[4], t_replan;
     /* sensing */
     int in_contact, touched, braking, contact_seen;
+    amigo_upright_params upp;
+    amigo_upright_state ups[2];
     double a_T;    /* [m/s^2] burn acceleration of this robot (6 nozzles with a failed one: symmetric set) */
     int stuck;     /* nozzle stuck closed (dispersion), -1 none */
     double v_n;
@@ -918,6 +921,7 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
             break;
         case AMIGO_SEQ_COAST: amigo_asmc_reset(&r->cp, &r->cs); break;
         case AMIGO_SEQ_UPRIGHT:
+            if (m->sc.params.upright_mode == 1) { amigo_upright_reset(&r->upp, &r->ups[0]); amigo_upright_reset(&r->upp, &r->ups[1]); }
             r->touched = 0;
             r->st.uprighting_events++;
             if (!(r->liftoff_dur > 0)) r->liftoff_dur = 60.0;
@@ -955,7 +959,27 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         break;
     case AMIGO_SEQ_ACT_ATTITUDE:
     case AMIGO_SEQ_ACT_UPRIGHT:
-        if (r->so.state == AMIGO_SEQ_ORIENT || r->so.state == AMIGO_SEQ_UPRIGHT) {
+        if (r->so.state == AMIGO_SEQ_UPRIGHT && P->upright_mode == 1) {
+            r->liftoff_active = 0;
+            if (r->in_contact) { /* eq 47 controller per chip axis (upright.h), in contact */
+                amigo_surface_point sp;
+                double w[3];
+                omega_BA(r, w);
+                if (amigo_surface_closest(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, &sp) >= 0) {
+                    cmd.mode = AMIGO_ACTUATORS_MODE_ATTITUDE;
+                    for (int ax = 0; ax < 2; ++ax) {
+                        amigo_upright_input ui;
+                        amigo_upright_output uo;
+                        if (amigo_upright_input_from_3d(r->y + AMIGO_ROBOT_Y_Q, w, sp.n_A, ax, &ui) >= 0 &&
+                            amigo_upright_step(&r->upp, &r->ups[ax], &ui, &uo) >= 0)
+                            cmd.u_B_nm[ax] = uo.u_nm;
+                    }
+                    amigo_v3_copy(r->u_cmd, cmd.u_B_nm);
+                }
+                break;
+            }
+        }
+        if (r->so.state == AMIGO_SEQ_ORIENT || (r->so.state == AMIGO_SEQ_UPRIGHT && P->upright_mode == 0)) {
             /* lift-off sub-phase (see mission.h); again when the robot came back down */
             if (!r->liftoff_active && r->in_contact && r->speed < 5e-3 && t - r->liftoff_end_t > 30.0 &&
                 r->liftoffs < 4 && (r->so.state == AMIGO_SEQ_ORIENT || r->tilt > r->sqp.tilt_ok_rad)) {
@@ -1232,6 +1256,13 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
             r->stuck = (int)stuck;
         }
         amigo_asmc_init(&r->cp, &r->cs);
+        r->upp = amigo_upright_params_default();
+        amigo_actuators_torque_levels(&r->ap, r->upp.u_levels);
+        r->upp.thrust_per_nozzle_n = P->thrust_n;
+        r->upp.dt_s = P->dt_s;
+        if (amigo_upright_params_validate(&r->upp) < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, AMIGO_ERR_PARAM, "mission: up-righting parameters invalid"); }
+        amigo_upright_init(&r->upp, &r->ups[0]);
+        amigo_upright_init(&r->upp, &r->ups[1]);
         r->sqp = amigo_seq_params_default();
         r->sqp.science_dwell_s = P->dwell_s;
         r->sqp.tilt_max_rad = P->upright_tilt_rad;

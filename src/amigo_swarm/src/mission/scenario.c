@@ -48,6 +48,7 @@ amigo_scenario_params amigo_scenario_params_default(void)
     p.site_surface_tol_m = 5.0;
     p.upright_tilt_rad = 0.6;
     p.csv_every_s = 5.0;
+    p.upright_mode = 0;
     return p;
 }
 
@@ -82,6 +83,7 @@ static const key_def PARAM_KEYS[] = {
     PD(site_tolerance_m),
     { "max_correction_hops", K_INT, offsetof(amigo_scenario_params, max_correction_hops) },
     PD(site_surface_tol_m), PD(upright_tilt_rad), PD(csv_every_s),
+    { "upright_mode", K_INT, offsetof(amigo_scenario_params, upright_mode) },
 };
 #undef PD
 #define DD(f) { #f, K_DOUBLE, offsetof(amigo_scenario_dispersions, f) }
@@ -136,6 +138,7 @@ amigo_status amigo_scenario_validate(const amigo_scenario *sc, amigo_errbuf *e)
     if (!(p->upright_tilt_rad > 0 && p->upright_tilt_rad < AMIGO_PI))
         return bad(e, "params", "upright_tilt_rad", "must be in (0, pi)");
     if (!(p->csv_every_s >= p->dt_s)) return bad(e, "params", "csv_every_s", "must be >= dt_s");
+    if (p->upright_mode != 0 && p->upright_mode != 1) return bad(e, "params", "upright_mode", "must be 0 or 1");
     const amigo_scenario_dispersions *d = &sc->disp;
     if (!(isfinite(d->attitude_rad) && d->attitude_rad >= 0)) return bad(e, "dispersions", "attitude_rad", "must be >= 0");
     if (!(d->inertia_frac >= 0 && d->inertia_frac <= 0.9)) return bad(e, "dispersions", "inertia_frac", "must be in [0, 0.9]");

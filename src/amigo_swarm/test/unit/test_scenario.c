@@ -177,6 +177,7 @@ START_TEST(out_of_range)
     expect_fail(BODY ROBOT "params:\n  h_contact_s: 1.0\n", AMIGO_ERR_PARAM, "h_contact_s", NULL, NULL);
     expect_fail(BODY ROBOT "dispersions:\n  inertia_frac: 1.5\n", AMIGO_ERR_PARAM, "dispersions: inertia_frac", NULL, NULL);
     expect_fail(BODY ROBOT "params:\n  cone_rad: 2\n", AMIGO_ERR_PARAM, "cone_rad", NULL, NULL);
+    expect_fail(BODY ROBOT "params:\n  upright_mode: 2\n", AMIGO_ERR_PARAM, "upright_mode", "0 or 1", NULL);
     expect_fail("body:\n  name: cube\n  shape: cube.obj\n  gm_m3s2: -1\n  period_s: 3600\n" ROBOT, AMIGO_ERR_PARAM,
                 "body.gm_m3s2", "> 0", NULL);
 }
