@@ -39,9 +39,10 @@
  *   cancel what is left across it. Stage 1: the target becomes the LOCAL VERTICAL (thrust collinear
  *   with gravity, no drift on a slope), tilted toward -v by <= 15 deg above 3 m and 3 deg below, and a
  *   final braking burn holds the descent at ~1 mm/s to touchdown. After the first touchdown the chip
- *   stays quiet (its thrust, up to 60 uN, is close to the weight). Up-righting (sequencer UPRIGHT) is
- *   MINIMAL GLUE until the CONTROL team's upright.h is committed: a lift-off along the current body +z,
- *   then the ASMC to the local surface frame in flight, then settle again.
+ *   stays quiet (its thrust, up to 60 uN, is close to the weight). Up-righting (sequencer UPRIGHT):
+ *   params.upright_mode 0 (default) is the runner's glue: a lift-off along the current body +z, the
+ *   ASMC to the local surface frame in flight, settle again; 1 uses amigo_gnc/upright.h (eq 47) on
+ *   both chip axes while in contact (amigo_upright_input_from_3d), the ASMC in flight.
  * - Sleeping (Box2D style): a robot at rest in SCIENCE or DONE is not integrated (its state is an
  *   equilibrium in asteroid_fixed); it wakes when a burn is commanded.
  *
