@@ -1044,6 +1044,9 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         break;
     default: break;
     }
+    /* ORIENT near the ground (came down before the launch turn): chip quiet, let it settle and lift off
+     * again (firing in and out of contact only tumbles the robot along the ground) */
+    if (want_att && r->so.state == AMIGO_SEQ_ORIENT && !r->liftoff_active && r->altitude_m < m->h_rest + 0.25) want_att = 0;
     if (want_att && q_tgt && !r->in_contact) {
         amigo_asmc_input ai;
         memcpy(ai.q_RB, r->y + AMIGO_ROBOT_Y_Q, sizeof ai.q_RB);
