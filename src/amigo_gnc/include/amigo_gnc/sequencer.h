@@ -78,7 +78,8 @@ typedef enum amigo_seq_actuation {
 typedef enum amigo_seq_target {
     AMIGO_SEQ_TGT_NONE = 0,     /**< none */
     AMIGO_SEQ_TGT_LAUNCH = 1,   /**< launch attitude (thrust along the planned launch velocity) */
-    AMIGO_SEQ_TGT_SITE = 2      /**< landing-site surface frame (q_AS) */
+    AMIGO_SEQ_TGT_SITE = 2      /**< landing-site surface frame (q_AS) (the launch attitude in COAST /
+                                     TOUCHDOWN when coast_hold_launch: AMIGO_SEQ_TGT_LAUNCH is output then) */
 } amigo_seq_target;
 
 /** Thresholds and timers. Validate with amigo_seq_params_validate(). */
@@ -106,6 +107,15 @@ typedef struct amigo_seq_params {
                                        (the chip's 1.5e-6 N m is below the gravity moment about a cube edge,
                                        ~3e-6 N m on Itokawa): it turns in the free flight after the lift-off.
                                        0 = no lift-off (the original machine), >= 0. Default 0. */
+    int quiet_after_touchdown;    /**< [-] 1: actuation OFF in TOUCHDOWN and in COAST after a bounce (the
+                                       chip's torque nozzles also push along body +z with 30-60 uN, close to
+                                       the robot's weight on Itokawa: firing them while bouncing makes the robot
+                                       skip away); 0: ATTITUDE there (the original machine). Default 0. */
+    int coast_hold_launch;        /**< [-] 1: the attitude target of COAST and TOUCHDOWN is the launch attitude
+                                       (hold: the chip stays in its dead band) instead of the landing-site frame;
+                                       every turn in flight fires single nozzles whose 30-60 uN along body +z
+                                       is 30-60 % of the weight on Itokawa and lengthens the hop. The robot then
+                                       lands tilted by the launch cone angle. 0: SITE (the original). Default 0. */
 } amigo_seq_params;
 
 /** Inputs of one step (the latest values; booleans 0/1). */

@@ -26,6 +26,8 @@ amigo_seq_params amigo_seq_params_default(void)
     p.science_dwell_s = 600.0;
     p.propellant_reserve_kg = 5e-4;
     p.liftoff_burn_s = 0.0;        /* off: the original machine (the batch runner has its own lift-off) */
+    p.quiet_after_touchdown = 0;
+    p.coast_hold_launch = 0;
     return p;
 }
 
@@ -41,7 +43,8 @@ amigo_status amigo_seq_params_validate(const amigo_seq_params *p)
         !nonneg(p->settle_hold_s) || !pos(p->tilt_max_rad) || p->tilt_max_rad > AMIGO_PI ||
         !pos(p->tilt_ok_rad) || p->tilt_ok_rad > p->tilt_max_rad || !pos(p->upright_timeout_s) ||
         p->upright_max_attempts < 1 || !nonneg(p->science_dwell_s) || !nonneg(p->propellant_reserve_kg) ||
-        !nonneg(p->liftoff_burn_s))
+        !nonneg(p->liftoff_burn_s) || (p->quiet_after_touchdown != 0 && p->quiet_after_touchdown != 1) ||
+        (p->coast_hold_launch != 0 && p->coast_hold_launch != 1))
         return AMIGO_ERR_PARAM;
     return AMIGO_OK;
 }
@@ -201,6 +204,9 @@ amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const
     outputs_for(n.id, &o);
     if (!isnan(n.t_liftoff_end_s) && (n.id == AMIGO_SEQ_ORIENT || n.id == AMIGO_SEQ_UPRIGHT))
         o.actuation = AMIGO_SEQ_ACT_HOP_BURN;
+    if (p->coast_hold_launch && (n.id == AMIGO_SEQ_COAST || n.id == AMIGO_SEQ_TOUCHDOWN)) o.target = AMIGO_SEQ_TGT_LAUNCH;
+    if (p->quiet_after_touchdown && (n.id == AMIGO_SEQ_TOUCHDOWN || (n.id == AMIGO_SEQ_COAST && n.bounces > 0)))
+        o.actuation = AMIGO_SEQ_ACT_OFF;
     *s = n;
     *out = o;
     return o.transitioned ? AMIGO_INFO_EVENT : AMIGO_OK;

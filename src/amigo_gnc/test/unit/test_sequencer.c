@@ -269,7 +269,7 @@ START_TEST(names_params_and_negative_statuses)
     amigo_seq_params p = amigo_seq_params_default();
     ck_assert_int_eq(amigo_seq_params_validate(&p), AMIGO_OK);
     ck_assert_int_eq(amigo_seq_params_validate(NULL), AMIGO_ERR_NULL);
-    for (int c = 0; c < 11; ++c) {
+    for (int c = 0; c < 13; ++c) {
         amigo_seq_params q = amigo_seq_params_default();
         switch (c) {
         case 0: q.plan_timeout_s = 0; break;
@@ -282,6 +282,8 @@ START_TEST(names_params_and_negative_statuses)
         case 7: q.propellant_reserve_kg = -1; break;
         case 8: q.rest_speed_mps = 0; break;
         case 9: q.liftoff_burn_s = -1.0; break;
+        case 10: q.quiet_after_touchdown = 2; break;
+        case 11: q.coast_hold_launch = -1; break;
         default: q.burn_timeout_s = INFINITY; break;
         }
         ck_assert_msg(amigo_seq_params_validate(&q) == AMIGO_ERR_PARAM, "case %d", c);
@@ -405,6 +407,44 @@ START_TEST(liftoff_in_orient_and_upright)
 }
 END_TEST
 
+/* quiet_after_touchdown: OFF in TOUCHDOWN and in COAST after a bounce, ATTITUDE in the first COAST;
+   coast_hold_launch: target LAUNCH in COAST and TOUCHDOWN instead of SITE */
+START_TEST(quiet_after_touchdown)
+{
+    for (int quiet = 0; quiet <= 1; ++quiet) {
+        amigo_seq_params p = amigo_seq_params_default();
+        p.quiet_after_touchdown = quiet;
+        p.coast_hold_launch = quiet;
+        const amigo_seq_target tgt = quiet ? AMIGO_SEQ_TGT_LAUNCH : AMIGO_SEQ_TGT_SITE;
+        amigo_seq_state s;
+        ck_assert_int_eq(amigo_seq_init(&p, &s), AMIGO_OK);
+        rec r = {.n = 0};
+        amigo_seq_input in = base_input(0.0);
+        in.have_target = 1;
+        step(&p, &s, &in, &r);
+        in.t_s = 1.0; in.plan_ready = 1; step(&p, &s, &in, &r);
+        in.plan_ready = 0; in.att_error_rad = 0.0; in.rate_radps = 0.0;
+        in.t_s = 2.0; step(&p, &s, &in, &r);
+        in.t_s = 2.0 + p.orient_hold_s; step(&p, &s, &in, &r);   /* -> BURN */
+        in.burn_done = 1; in.t_s += 1.0;
+        amigo_seq_output o = step(&p, &s, &in, &r);              /* -> COAST */
+        ck_assert_int_eq(o.state, AMIGO_SEQ_COAST);
+        ck_assert_int_eq(o.actuation, AMIGO_SEQ_ACT_ATTITUDE);
+        ck_assert_int_eq(o.target, tgt);
+        in.burn_done = 0; in.in_contact = 1; in.rate_radps = 0.1; in.t_s += 1.0;
+        o = step(&p, &s, &in, &r);                                /* -> TOUCHDOWN */
+        ck_assert_int_eq(o.state, AMIGO_SEQ_TOUCHDOWN);
+        ck_assert_int_eq(o.actuation, quiet ? AMIGO_SEQ_ACT_OFF : AMIGO_SEQ_ACT_ATTITUDE);
+        in.in_contact = 0; in.t_s += 1.0;
+        o = step(&p, &s, &in, &r);                                /* bounce -> COAST */
+        ck_assert_int_eq(o.state, AMIGO_SEQ_COAST);
+        ck_assert_int_eq(s.bounces, 1);
+        ck_assert_int_eq(o.actuation, quiet ? AMIGO_SEQ_ACT_OFF : AMIGO_SEQ_ACT_ATTITUDE);
+        ck_assert_int_eq(o.target, tgt);
+    }
+}
+END_TEST
+
 static int close_to(double x, double ref, double tol) { return fabs(x - ref) <= tol; }
 
 START_TEST(attitude_helpers)
@@ -476,6 +516,7 @@ int main(void)
     tcase_add_test(tc, names_params_and_negative_statuses);
     tcase_add_test(tc, liftoff_in_orient_and_upright);
     tcase_add_test(tc, attitude_helpers);
+    tcase_add_test(tc, quiet_after_touchdown);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
