@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/field_cache.h"
 #include "amigo_dynamics/integrator.h"
 #include "amigo_dynamics/orbit.h"
 #include "amigo_dynamics/robot.h"
@@ -26,59 +27,23 @@
 
 /* ================================================================== gravity cache */
 
-/* The field linearised about r0 with the exact gradient: g = g0 + H0 d, U = U0 + g0.d + d.H0 d / 2. */
-typedef struct gcache {
-    const amigo_polygrav *g;
-    double refresh_m;
-    int valid;
-    double r0[3];
-    amigo_field_sample s0;
-    long n_evals;
-} gcache;
-
-static amigo_status lin_eval(const void *ctx, const double r[3], amigo_field_sample *out)
+/* The robots' and the burn planner's linearised field: the core Taylor cache (amigo_dynamics/
+ * field_cache.h: g = g0 + H0 d, U = U0 + g0.d + d.H0 d / 2, H and Laplacian from the anchor),
+ * re-anchored (one exact evaluation) by gcache_update when the point moved more than refresh_m
+ * (refresh_m = 0: every update). fallback_factor 1e6 keeps the Taylor model on every stage of a step
+ * however far the step goes (the behaviour of the former local cache). */
+static amigo_status gcache_init(amigo_field_cache *c, const amigo_polygrav *g, double refresh_m)
 {
-    const gcache *c = (const gcache *)ctx;
-    if (!c || !r || !out) return AMIGO_ERR_NULL;
-    if (!amigo_v3_isfinite(r)) return AMIGO_ERR_NONFINITE;
-    if (!c->valid) return AMIGO_ERR_STATE;
-    double d[3], Hd[3];
-    amigo_v3_sub(d, r, c->r0);
-    amigo_sym6_mul_v3(Hd, c->s0.H_A_ps2, d);
-    amigo_v3_add(out->g_A_mps2, c->s0.g_A_mps2, Hd);
-    out->U_m2ps2 = c->s0.U_m2ps2 + amigo_v3_dot(c->s0.g_A_mps2, d) + 0.5 * amigo_v3_dot(d, Hd);
-    memcpy(out->H_A_ps2, c->s0.H_A_ps2, sizeof out->H_A_ps2);
-    out->laplacian_ps2 = c->s0.laplacian_ps2;
-    return AMIGO_OK;
+    amigo_field_cache_params p = amigo_field_cache_params_default();
+    p.radius_m = refresh_m > 0 ? refresh_m : 1e-9;
+    p.fallback_factor = 1e6;
+    amigo_field ex = amigo_polygrav_field(g);
+    return amigo_field_cache_init(&p, &ex, c);
 }
 
-static amigo_status gcache_update(gcache *c, const double r[3])
+static amigo_status gcache_update(amigo_field_cache *c, const double r[3])
 {
-    if (c->valid) {
-        double d[3];
-        amigo_v3_sub(d, r, c->r0);
-        if (amigo_v3_norm(d) <= c->refresh_m) return AMIGO_OK;
-    }
-    amigo_field_sample s;
-    amigo_status st = amigo_polygrav_eval(c->g, r, &s);
-    if (st < 0) return st;
-    c->s0 = s;
-    amigo_v3_copy(c->r0, r);
-    c->valid = 1;
-    c->n_evals++;
-    return AMIGO_OK;
-}
-
-static amigo_field gcache_field(const gcache *c)
-{
-    amigo_field f;
-    if (c->refresh_m > 0) {
-        f.eval = lin_eval;
-        f.ctx = c;
-    } else {
-        f = amigo_polygrav_field(c->g);
-    }
-    return f;
+    return amigo_field_cache_update(c, r, NULL);
 }
 
 /* ================================================================== world */
@@ -245,7 +210,7 @@ amigo_status amigo_mission_world_create(const amigo_scenario *sc, amigo_mission_
 
 typedef struct planctx {
     amigo_orbit_params op;
-    gcache gc;
+    amigo_field_cache gc;
     double a_T;
     double dir[3];
     int burning;
@@ -301,7 +266,7 @@ static amigo_status plan_burn_impl(const amigo_mission_world *w, amigo_ode *ode,
                                    double tol_m, int max_iter, amigo_mission_burn_plan *out)
 {
     c->a_T = a_T;
-    c->gc.valid = 0; /* every plan starts from a fresh linearisation: results independent of history */
+    amigo_field_cache_reset(&c->gc); /* every plan starts from a fresh linearisation: results independent of history */
     /* initial guess: constant effective gravity at r0 */
     double geff[3], U;
     amigo_status st = g_eff_at(w, r0, geff, &U);
@@ -352,11 +317,10 @@ static amigo_status plan_burn_impl(const amigo_mission_world *w, amigo_ode *ode,
 static amigo_status planctx_init(const amigo_mission_world *w, planctx *c, double h, double refresh, amigo_ode **ode)
 {
     memset(c, 0, sizeof *c);
-    c->gc.g = w->grav;
-    c->gc.refresh_m = refresh > 0 ? refresh : 1e-9;
+    amigo_status st = gcache_init(&c->gc, w->grav, refresh);
+    if (st < 0) return st;
     c->op = amigo_orbit_params_default();
-    c->op.field.eval = lin_eval;
-    c->op.field.ctx = &c->gc;
+    c->op.field = amigo_field_cache_field(&c->gc);
     amigo_v3_copy(c->op.omega_AN_A_radps, w->omega_AN_A);
     amigo_v3_copy(c->op.r_CO_A_m, w->com_A_m);
     c->op.extra = plan_extra;
@@ -399,7 +363,7 @@ typedef struct mrobot {
     amigo_robot_params p;
     amigo_robot_world rw;
     amigo_robot_input u;
-    gcache gc;
+    amigo_field_cache gc;
     amigo_actuators_params ap;
     amigo_actuators_state as;
     amigo_asmc_params cp;
@@ -698,7 +662,7 @@ static void replan_orient(amigo_mission *m, mrobot *r)
     double tau = 10.0 + r->att_err / 2e-3;
     double y[AMIGO_ORBIT_N_STM], zero[3] = { 0, 0, 0 };
     m->plan.a_T = r->a_T;
-    m->plan.gc.valid = 0;
+    amigo_field_cache_reset(&m->plan.gc);
     if (plan_fly(&m->plan, m->plan_ode, 10.0, r->y + AMIGO_ROBOT_Y_R, r->y + AMIGO_ROBOT_Y_V, zero, tau, y) < 0) return;
     amigo_mission_burn_plan bp;
     amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, y, y + 3, r->aim, r->a_T, r->tof_nom, 10.0, 0.25, 8, &bp);
@@ -761,7 +725,7 @@ static void start_burn(amigo_mission *m, mrobot *r)
 static int local_up(const amigo_mission *m, mrobot *r, double up[3], double *g_mag)
 {
     amigo_field_sample fs;
-    if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || lin_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs) < 0) return -1;
+    if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || amigo_field_cache_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs) < 0) return -1;
     double rho[3], wr[3], wwr[3];
     amigo_v3_sub(rho, r->y + AMIGO_ROBOT_Y_R, m->w->com_A_m);
     amigo_v3_cross(wr, m->w->omega_AN_A, rho);
@@ -804,7 +768,7 @@ static int brake_now(const amigo_mission *m, mrobot *r)
         if (!r->braking && r->trims > 0 && r->att_err > 0.05) return 0; /* trim: aligned first */
         if (!(r->v_n < -v_td)) return 0;
         amigo_field_sample fs0;
-        if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || lin_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs0) < 0) return 0;
+        if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || amigo_field_cache_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs0) < 0) return 0;
         double a_eff = r->a_T * c_opp - fmax(0.0, amigo_v3_dot(fs0.g_A_mps2, vhat));
         if (!(a_eff > 1e-6)) return 0;
         double d_vert = (sp * sp - v_td * v_td) / (2.0 * a_eff) * (-r->v_n / sp);
@@ -815,7 +779,7 @@ static int brake_now(const amigo_mission *m, mrobot *r)
     if (!(r->v_n < -v_td)) return 0;
     /* effective gravity from the robot's linearised field (no polyhedron evaluation per step) */
     amigo_field_sample fs;
-    if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || lin_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs) < 0) return 0;
+    if (gcache_update(&r->gc, r->y + AMIGO_ROBOT_Y_R) < 0 || amigo_field_cache_eval(&r->gc, r->y + AMIGO_ROBOT_Y_R, &fs) < 0) return 0;
     double rho[3], wr[3], wwr[3], geff[3];
     amigo_v3_sub(rho, r->y + AMIGO_ROBOT_Y_R, m->w->com_A_m);
     amigo_v3_cross(wr, m->w->omega_AN_A, rho);
@@ -1273,9 +1237,9 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         amigo_seq_init(&r->sqp, &r->sq);
         r->so.state = AMIGO_SEQ_IDLE;
         /* gravity and world */
-        r->gc.g = w->grav;
-        r->gc.refresh_m = P->gravity_refresh_m;
-        r->rw.gravity = gcache_field(&r->gc);
+        st = gcache_init(&r->gc, w->grav, P->gravity_refresh_m);
+        if (st < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, st, "mission: robot %s gravity cache", sr->name); }
+        r->rw.gravity = P->gravity_refresh_m > 0 ? amigo_field_cache_field(&r->gc) : r->gc.exact;
         r->rw.terrain = w->bvh;
         amigo_v3_copy(r->rw.omega_AN_A_radps, w->omega_AN_A);
         amigo_v3_copy(r->rw.r_CO_A_m, w->com_A_m);
