@@ -5,6 +5,8 @@
 <launch>
   <arg name="robot" default="amigo_1"/>
   <arg name="body" default="itokawa"/>
+  <arg name="overrides" default="" doc="optional YAML loaded last into the robot's namespace: keys per node
+       (actuator_bridge, attitude_controller, hop_planner, sequencer: route/sites_m, sequencer/*, ...)"/>
   <group ns="$(arg robot)">
     <param name="robot_description" command="python3 $(find amigo)/urdf/gen_urdf.py --prefix $(arg robot)/"/>
     <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
@@ -22,5 +24,12 @@
       <rosparam file="$(find amigo)/config/actuators.yaml" command="load" ns="actuators"/>
       <rosparam file="$(find amigo)/config/planner.yaml" command="load" ns="planner"/>
     </node>
+    <!-- hop sequencer: without ~route/sites_m (overrides) it only reports IDLE on robot_status -->
+    <node name="sequencer" pkg="amigo_gnc" type="sequencer_node" required="true" output="screen">
+      <param name="body" value="$(arg body)"/>
+      <rosparam file="$(find amigo)/config/sequencer.yaml" command="load"/>
+      <rosparam file="$(find amigo)/config/actuators.yaml" command="load" ns="actuators"/>
+    </node>
+    <rosparam file="$(arg overrides)" command="load" if="$(eval arg('overrides') != '')"/>
   </group>
 </launch>

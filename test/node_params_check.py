@@ -13,7 +13,8 @@ import rostest
 import yaml
 
 NODES = [("amigo_dynamics", "dynamics_node"), ("amigo_gnc", "actuator_bridge_node"),
-         ("amigo_gnc", "attitude_controller_node"), ("amigo_gnc", "hop_planner_node")]
+         ("amigo_gnc", "attitude_controller_node"), ("amigo_gnc", "hop_planner_node"),
+         ("amigo_gnc", "sequencer_node")]
 
 
 def config(name):
@@ -71,6 +72,17 @@ class NodeParams(unittest.TestCase):
         g.update(config("attitude_controller.yaml"))
         rospy.set_param(ns + "/ctl", g)
         self.check_fatal("amigo_gnc", "attitude_controller_node", ns, "ctl", "amigo_asmc_params_validate")
+
+    def test_sequencer_core_validate(self):
+        # every value present and positive, but tilt_ok_rad > tilt_max_rad: only amigo_seq_params_validate
+        # (through amigo_seq_init) refuses it
+        ns = "/invalid_tilt"
+        q = config("sequencer.yaml")
+        q["sequencer"]["tilt_ok_rad"] = 2.0 * q["sequencer"]["tilt_max_rad"]
+        q["actuators"] = config("actuators.yaml")
+        q["body"] = "itokawa_1622"
+        rospy.set_param(ns + "/seq", q)
+        self.check_fatal("amigo_gnc", "sequencer_node", ns, "seq", "amigo_seq_init")
 
 
 if __name__ == "__main__":

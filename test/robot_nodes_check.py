@@ -168,7 +168,8 @@ class RobotNodes(unittest.TestCase):
 
     def test_hop_burn(self):
         """hop_burn_cmd -> the bridge opens all 8 valves -> the dynamics applies 8 x 30 uN along body +z:
-        the robot (upright on Itokawa, weight ~1e-4 N) leaves the ground and climbs; robot_status says BURN."""
+        the robot (upright on Itokawa, weight ~1e-4 N) leaves the ground and climbs. robot_status is the
+        sequencer's (no route here: it stays IDLE and commands nothing)."""
         from amigo_msgs.msg import NozzleState, RobotStatus
         from nav_msgs.msg import Odometry
         from rosgraph_msgs.msg import Clock
@@ -181,15 +182,15 @@ class RobotNodes(unittest.TestCase):
         self.assertGreater(pub.get_num_connections(), 0)
         while rospy.wait_for_message("/clock", Clock, timeout=WALL_TIMEOUT_S).clock.to_sec() < 60.0:
             time.sleep(0.1)  # settled after the start (see test_dynamics_rejects_bad_inputs)
-        seen = {"all_open": False, "burn_mode": False}
+        seen = {"all_open": False, "status_idle": False}
 
         def on_nozzle(m):
             if all(m.valve_open) and all(abs(t - 30e-6) < 1e-9 for t in m.thrust_n):
                 seen["all_open"] = True
 
         def on_status(m):
-            if m.mode == RobotStatus.MODE_BURN:
-                seen["burn_mode"] = True
+            if m.mode == RobotStatus.MODE_IDLE and m.mode_name == "idle":
+                seen["status_idle"] = True
         subs = [rospy.Subscriber("/%s/nozzle_state" % r, NozzleState, on_nozzle),
                 rospy.Subscriber("/%s/robot_status" % r, RobotStatus, on_status)]
         o0 = rospy.wait_for_message("/%s/odom" % r, Odometry, timeout=WALL_TIMEOUT_S)
@@ -204,7 +205,7 @@ class RobotNodes(unittest.TestCase):
         for s_ in subs:
             s_.unregister()
         self.assertTrue(seen["all_open"], "nozzle_state never showed all 8 valves at 30 uN")
-        self.assertTrue(seen["burn_mode"], "robot_status never reported BURN")
+        self.assertTrue(seen["status_idle"], "the route-less sequencer's robot_status never reported IDLE")
         # climbed along its body z (= the outward normal: it started upright): net ~1.3e-4 m/s^2 for
         # ~60 s gives ~8 mm/s and ~0.2 m; require clearly more than any settling motion (1 cm/s, 1 cm)
         v = o1.twist.twist.linear  # body axes

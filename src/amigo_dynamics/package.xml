@@ -14,6 +14,7 @@
   <depend>nav_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>tf2_ros</depend>
   <build_depend>liburdfdom-dev</build_depend>

@@ -1,9 +1,9 @@
 # roscpp shims of amigo_dynamics (only inside the catkin workspace): the dynamics (world simulator) node
 # and its msg <-> struct converters (gtest, no master). Owned by the ROS engineer.
-find_package(catkin REQUIRED COMPONENTS roscpp amigo_msgs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs
+find_package(catkin REQUIRED COMPONENTS roscpp amigo_msgs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs visualization_msgs
                                         diagnostic_msgs tf2_ros)
 catkin_package(INCLUDE_DIRS include LIBRARIES amigo_dynamics_core amigo_urdf
-               CATKIN_DEPENDS roscpp amigo_msgs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs diagnostic_msgs tf2_ros)
+               CATKIN_DEPENDS roscpp amigo_msgs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs visualization_msgs diagnostic_msgs tf2_ros)
 
 # shared shim helpers (header-only shim_util.h), also used by amigo_gnc's shims
 set(AMIGO_ROS_SHIM_INCLUDE "${AMIGO_DYNAMICS_DIR}/src/ros" CACHE INTERNAL "AMIGO shim helper headers")

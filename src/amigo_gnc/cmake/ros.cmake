@@ -1,5 +1,5 @@
-# roscpp shims of amigo_gnc (only inside the catkin workspace): hop planner, attitude controller and
-# actuator bridge nodes, and their msg <-> struct converters (gtest, no master). Owned by the ROS engineer.
+# roscpp shims of amigo_gnc (only inside the catkin workspace): hop planner, attitude controller,
+# actuator bridge and hop sequencer nodes, and their msg <-> struct converters (gtest, no master). Owned by the ROS engineer.
 # Helper functions and shim_util.h come from amigo_dynamics/cmake/ros.cmake (configured first: package
 # dependency order).
 find_package(catkin REQUIRED COMPONENTS roscpp amigo_msgs amigo_dynamics std_msgs geometry_msgs nav_msgs diagnostic_msgs)
@@ -19,7 +19,7 @@ if(EXISTS "${AMIGO_GNC_DIR}/src/core/asmc.c" AND EXISTS "${AMIGO_GNC_DIR}/src/co
   target_include_directories(amigo_gnc_ros_convert PUBLIC "${AMIGO_GNC_DIR}/src/ros")
   amigo_ros_target(amigo_gnc_ros_convert)
   target_link_libraries(amigo_gnc_ros_convert PUBLIC amigo_gnc_core ${catkin_LIBRARIES})
-  foreach(_n attitude_controller actuator_bridge)
+  foreach(_n attitude_controller actuator_bridge sequencer)
     add_executable(${_n}_node "${AMIGO_GNC_DIR}/src/ros/${_n}_node.cpp")
     amigo_ros_target(${_n}_node)
     target_link_libraries(${_n}_node PRIVATE amigo_gnc_ros_convert amigo_gnc_core ${catkin_LIBRARIES})

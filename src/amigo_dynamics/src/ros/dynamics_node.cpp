@@ -6,7 +6,8 @@
 // world once, validates every input, holds the latest valid command over each step, steps the core on a
 // wall timer (faster than real time by ~real_time_factor) and publishes /clock, per robot odom /
 // wheel_state / nozzle_state / contact / joint_states, TF asteroid_inertial -> asteroid_fixed ->
-// <robot>/base_link, and /diagnostics. Topics and parameters: docs/ros_api.md.
+// <robot>/base_link, /diagnostics, and the loaded mesh once (latched /asteroid/mesh, for rviz). Topics
+// and parameters: docs/ros_api.md.
 #include <chrono>
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include <rosgraph_msgs/Clock.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/Marker.h>
 
 #include "dynamics_convert.h"
 #include "terrain_patch.h"
@@ -94,6 +96,8 @@ public:
         diag_.init(nh, "amigo_dynamics", "world");
         diag_.note("body", body_);
         clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+        mesh_pub_ = nh.advertise<visualization_msgs::Marker>("/asteroid/mesh", 1, true);
+        mesh_pub_.publish(mesh_marker());
         tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
         for (auto &r : robots_) connect(nh, *r);
         wall0_ = std::chrono::steady_clock::now();
@@ -114,6 +118,31 @@ private:
         bool b;
         if (!pnh.getParam(key, b)) fatal(pnh, "required parameter '" + pnh.resolveName(key) + "' (bool) is missing");
         return b;
+    }
+
+    // the loaded shape as one TRIANGLE_LIST marker in asteroid_fixed (visualisation; latched, sent once)
+    visualization_msgs::Marker mesh_marker() const {
+        visualization_msgs::Marker m;
+        m.header.frame_id = "asteroid_fixed";
+        m.header.stamp = ros::Time(0);
+        m.ns = "asteroid";
+        m.id = 0;
+        m.type = visualization_msgs::Marker::TRIANGLE_LIST;
+        m.action = visualization_msgs::Marker::ADD;
+        m.pose.orientation.w = 1.0;
+        m.scale.x = m.scale.y = m.scale.z = 1.0;
+        m.color.r = m.color.g = m.color.b = 0.6f;
+        m.color.a = 1.0f;
+        m.frame_locked = true;
+        m.points.reserve(3 * shape_.n_faces);
+        for (size_t f = 0; f < shape_.n_faces; ++f)
+            for (int k = 0; k < 3; ++k) {
+                const double *v = shape_.v_PO_A_m + 3 * shape_.faces[3 * f + k];
+                geometry_msgs::Point p;
+                p.x = v[0]; p.y = v[1]; p.z = v[2];
+                m.points.push_back(p);
+            }
+        return m;
     }
 
     void make_world(ros::NodeHandle &pnh) {
@@ -334,6 +363,15 @@ private:
                                                2.0 * M_PI);
             std::copy(y, y + AMIGO_ROBOT_NY, r.y);
             r.step_ok = true;
+            // touchdowns at the node step (an impact at a few cm/s lasts ~0.1 s, shorter than the publish
+            // period): one contact evaluation per step, only while the terrain patch is in reach
+            if (terrain) {
+                amigo_robot_output o;
+                double yd[AMIGO_ROBOT_NY];
+                if (amigo_robot_deriv(&r.p, &r.w_local, &r.u, r.y, yd, &o) >= 0) note_contact(r, o.contact.n_active > 0);
+            } else {
+                note_contact(r, false);
+            }
         }
         t_s_ = t_next;
         ++n_steps_;
@@ -407,6 +445,13 @@ private:
         tf_->sendTransform(tfs);
     }
 
+    // a touchdown: contact after at least 1 s of sim time without (not the micro-rocking of a robot at rest)
+    void note_contact(SimRobot &r, bool in_contact) {
+        if (in_contact && !r.was_in_contact && t_s_ + dt_s_ - r.t_last_contact_s > 1.0) ++r.touchdowns;
+        if (in_contact) r.t_last_contact_s = t_s_ + dt_s_;
+        r.was_in_contact = in_contact;
+    }
+
     amigo_msgs::ContactState to_contact_state(const amigo_robot_output &out, const amigo_robot_state &st, SimRobot &r,
                                               const ros::Time &stamp) {
         amigo_msgs::ContactState cs;
@@ -431,11 +476,7 @@ private:
         cs.max_penetration_m = std::max(0.0, depth);
         cs.altitude_m = -depth;  // depth <= 0: distance to go of the nearest point
         cs.sticking = sticking;
-        // a touchdown: contact after at least 1 s of sim time without (not the micro-rocking of a robot at rest)
-        if (cs.in_contact && !r.was_in_contact && t_s_ - r.t_last_contact_s > 1.0) ++r.touchdowns;
-        if (cs.in_contact) r.t_last_contact_s = t_s_;
-        r.was_in_contact = cs.in_contact;
-        cs.touchdowns = r.touchdowns;
+        cs.touchdowns = r.touchdowns;  // counted at every node step (note_contact)
         (void)st;
         return cs;
     }
@@ -456,7 +497,7 @@ private:
     amigo_robot_world world_{};
     std::vector<std::unique_ptr<SimRobot>> robots_;
     Diagnostics diag_;
-    ros::Publisher clock_pub_;
+    ros::Publisher clock_pub_, mesh_pub_;
     std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;  // created after the parameters are valid
     ros::WallTimer timer_;
     std::chrono::steady_clock::time_point wall0_;
