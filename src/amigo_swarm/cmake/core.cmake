@@ -26,3 +26,14 @@ target_link_libraries(amigo_swarm_core ${_amigo_swarm_link} amigo_gnc_core PkgCo
 
 amigo_add_unit_tests(amigo_swarm amigo_swarm_core "${AMIGO_SWARM_DIR}/test/unit")
 amigo_add_tools(amigo_swarm amigo_swarm_core "${AMIGO_SWARM_DIR}/src/tools")
+
+# amigo_sim and amigo_bench_mission read the robot's mass properties and geometry from urdf/amigo.urdf
+# through amigo_urdf (urdfdom adapter of amigo_dynamics, kept outside the C cores; issue 2 item 5), as
+# amigo_attitude does in amigo_gnc's core.cmake (which includes urdf.cmake).
+get_filename_component(_amigo_swarm_repo "${AMIGO_SWARM_DIR}/../.." REALPATH)
+foreach(_t amigo_sim amigo_bench_mission)
+  if(TARGET ${_t})
+    target_link_libraries(${_t} PRIVATE amigo_urdf)
+    target_compile_definitions(${_t} PRIVATE AMIGO_URDF_FILE="${_amigo_swarm_repo}/urdf/amigo.urdf")
+  endif()
+endforeach()

@@ -64,6 +64,7 @@
 
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/polygrav.h"
+#include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/status.h"
 #include "amigo_swarm/scenario.h"
 
@@ -148,16 +149,29 @@ typedef void (*amigo_mission_sample_fn)(void *user, size_t robot, const amigo_mi
 
 /**
  * Create a run.
+ *
+ * The robot's mass properties and geometry come from the caller in @p robot (copied; every robot of the
+ * run starts from it): programs fill it from urdf/amigo.urdf with amigo_urdf_model_load_file() and
+ * amigo_urdf_model_fill_robot_params() (urdf_model.h, library amigo_urdf; issue 2 item 5), core unit
+ * tests may pass amigo_robot_params_default(). Used from it: mass_kg, J_B_kgm2, J_wheel_kgm2,
+ * wheel_axis_B, wheel_speed_max_radps, wheel_torque_max_nm, r_nozzle_B_m, thrust_axis_B, contact_shape,
+ * gravity_gradient; the scenario's params override thrust_max_n, isp_s and the contact stiffness,
+ * damping and friction. The controller's actuator model takes its wheel inertia and its inner / outer
+ * nozzle moment arms (|y| of nozzles 0 and 1, NozzleState.msg order) from @p robot as well.
  * @param w         world (must outlive the run)
  * @param sc        scenario (copied)
+ * @param robot     robot dynamics parameters (copied), see above
  * @param run_index [-] Monte Carlo run: the rng seed is sc->seed + run_index
  * @param disperse  1: draw the scenario's dispersions; 0: nominal
  * @param out       new run
  * @param err       optional message
- * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM, AMIGO_ERR_NOMEM, AMIGO_ERR_INTEGRATOR, a planner-glue failure
+ * @return AMIGO_OK, AMIGO_ERR_NULL (w, sc, robot or out NULL), AMIGO_ERR_PARAM (incl. @p robot failing
+ *         amigo_robot_params_validate() or an actuator model it implies failing amigo_actuators_params_validate()),
+ *         AMIGO_ERR_NOMEM, AMIGO_ERR_INTEGRATOR, a planner-glue failure
  */
-amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scenario *sc, uint64_t run_index,
-                                  int disperse, amigo_mission **out, amigo_errbuf *err);
+amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scenario *sc,
+                                  const amigo_robot_params *robot, uint64_t run_index, int disperse,
+                                  amigo_mission **out, amigo_errbuf *err);
 /** Release (NULL-safe). */
 void amigo_mission_destroy(amigo_mission *m);
 /** Set the callbacks (either may be NULL). @return AMIGO_OK, AMIGO_ERR_NULL */

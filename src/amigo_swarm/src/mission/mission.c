@@ -1135,12 +1135,16 @@ static amigo_status plan_pool(const amigo_mission_world *w, amigo_mission *m)
     return st;
 }
 
-amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scenario *sc, uint64_t run_index,
-                                  int disperse, amigo_mission **out, amigo_errbuf *err)
+amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scenario *sc,
+                                  const amigo_robot_params *robot, uint64_t run_index, int disperse,
+                                  amigo_mission **out, amigo_errbuf *err)
 {
-    if (!w || !sc || !out) return amigo_errbuf_set(err, AMIGO_ERR_NULL, "mission: NULL argument");
+    if (!w || !sc || !robot || !out) return amigo_errbuf_set(err, AMIGO_ERR_NULL, "mission: NULL argument");
     amigo_status st = amigo_scenario_validate(sc, err);
     if (st < 0) return st;
+    /* the caller's robot model (programs: from the URDF) must be valid before anything is allocated */
+    st = amigo_robot_params_validate(robot);
+    if (st < 0) return amigo_errbuf_set(err, st, "mission: robot parameters invalid (%s)", amigo_status_str(st));
     amigo_mission *m = calloc(1, sizeof *m);
     if (!m) return AMIGO_ERR_NOMEM;
     m->w = w;
@@ -1177,7 +1181,7 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         r->index = i;
         r->m = m;
         snprintf(r->st.name, sizeof r->st.name, "%s", sr->name);
-        r->p = amigo_robot_params_default();
+        r->p = *robot; /* mass properties and geometry from the caller (programs: urdf/amigo.urdf) */
         r->p.thrust_max_n = P->thrust_n;
         r->p.isp_s = P->isp_s;
         r->p.contact.K_cube_npm = P->K_cube_npm * fK;
@@ -1188,6 +1192,13 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         r->ap = amigo_actuators_params_default();
         r->ap.thrust_n = P->thrust_n;
         r->ap.isp_s = P->isp_s;
+        /* the controller's actuator model follows the same robot: wheel inertia and speed limit, the inner
+           and outer moment arms (|y| of nozzles 0 and 1, relative to the CoM) and the chip plane */
+        r->ap.wheel_J_kgm2 = robot->J_wheel_kgm2;
+        r->ap.wheel_max_speed_radps = robot->wheel_speed_max_radps;
+        r->ap.r_inner_m = fabs(robot->r_nozzle_B_m[0][1]);
+        r->ap.r_outer_m = fabs(robot->r_nozzle_B_m[1][1]);
+        r->ap.chip_z_B_m = robot->r_nozzle_B_m[0][2];
         r->ap.propellant_kg = P->propellant_kg;
         r->ap.valve_period_s = P->dt_s;
         r->ap.watchdog_timeout_s = fmax(r->ap.watchdog_timeout_s, 2.0 * P->dt_s);

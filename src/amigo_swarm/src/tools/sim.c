@@ -10,9 +10,15 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "amigo_dynamics/robot.h"
+#include "amigo_dynamics/urdf_model.h"
 #include "amigo_gnc/sequencer.h"
 #include "amigo_swarm/mission.h"
 #include "amigo_swarm/scenario.h"
+
+#ifndef AMIGO_URDF_FILE
+#define AMIGO_URDF_FILE "urdf/amigo.urdf"
+#endif
 
 static void usage(FILE *f)
 {
@@ -22,6 +28,8 @@ static void usage(FILE *f)
             "  --runs N       Monte Carlo: N runs over the scenario's dispersions (default 1 = nominal, no dispersion)\n"
             "  --out DIR      output directory (default out/<scenario>-sim); created if missing\n"
             "  --data-dir D   shape-model directory (default: the build's AMIGO_DATA_DIR)\n"
+            "  --urdf FILE    robot model: mass, inertia about the CoM, wheel, nozzle frames and contact\n"
+            "                 geometry are read from it through urdfdom (default " AMIGO_URDF_FILE ")\n"
             "  --t-max S      override params.t_max_s [s]\n"
             "  --progress S   progress-line period in wall seconds (default 0.5; 0 = none)\n"
             "  --check        load and validate the scenario (and the geometry), run nothing\n"
@@ -187,7 +195,7 @@ static void progress(const amigo_mission *m, double t_max, double wall0, int run
 
 int main(int argc, char **argv)
 {
-    const char *scen = NULL, *out = NULL, *data_dir = NULL;
+    const char *scen = NULL, *out = NULL, *data_dir = NULL, *urdf = AMIGO_URDF_FILE;
     long runs = 1;
     double t_max = NAN, prog_s = 0.5;
     int check_only = 0;
@@ -204,6 +212,7 @@ int main(int argc, char **argv)
                 if (*end || runs < 1 || runs > 100000) { fprintf(stderr, "amigo_sim: --runs must be an integer >= 1\n"); return 2; }
             } else if (!strcmp(a, "--out")) out = v;
             else if (!strcmp(a, "--data-dir")) data_dir = v;
+            else if (!strcmp(a, "--urdf")) urdf = v;
             else if (!strcmp(a, "--t-max")) {
                 t_max = strtod(v, &end);
                 if (*end || !(t_max > 0)) { fprintf(stderr, "amigo_sim: --t-max must be a number > 0\n"); return 2; }
@@ -222,6 +231,21 @@ int main(int argc, char **argv)
     eb.msg[0] = '\0';
     if (amigo_scenario_load(scen, data_dir, &sc, &eb) < 0) { fprintf(stderr, "amigo_sim: bad scenario: %s\n", eb.msg); return 2; }
     if (isfinite(t_max)) sc.params.t_max_s = t_max;
+    /* the robot's mass properties and geometry from the URDF (issue 2 item 5); the fields the URDF does not
+       carry (wheel torque limit, gravity-gradient switch) keep robot.h's defaults, and the scenario's
+       params set thrust, Isp and the regolith contact parameters */
+    amigo_robot_params rp = amigo_robot_params_default();
+    {
+        amigo_urdf_model um;
+        amigo_errbuf ub = {{0}};
+        amigo_status us = amigo_urdf_model_load_file(urdf, NULL, &um, &ub);
+        if (us < 0) {
+            fprintf(stderr, "amigo_sim: cannot read the robot model %s: %s (%s); give --urdf FILE\n", urdf,
+                    ub.msg[0] ? ub.msg : "", amigo_status_str(us));
+            return 2;
+        }
+        amigo_urdf_model_fill_robot_params(&um, &rp);
+    }
     double wall0 = wall_now();
     amigo_mission_world *w = NULL;
     if (amigo_mission_world_create(&sc, &w, &eb) < 0) { fprintf(stderr, "amigo_sim: bad scenario: %s\n", eb.msg); return 2; }
@@ -255,7 +279,7 @@ int main(int argc, char **argv)
     double wall_run0 = wall_now();
     for (long run = 0; run < runs; ++run) {
         amigo_mission *m = NULL;
-        if (amigo_mission_create(w, &sc, (uint64_t)run, runs > 1, &m, &eb) < 0) {
+        if (amigo_mission_create(w, &sc, &rp, (uint64_t)run, runs > 1, &m, &eb) < 0) {
             fprintf(stderr, "amigo_sim: %s\n", eb.msg);
             rc = 3;
             break;

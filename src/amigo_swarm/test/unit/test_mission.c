@@ -237,7 +237,17 @@ static void run_once(const char *t_max, rec *r, amigo_mission_robot_stats *stats
     amigo_mission_world *w = NULL;
     ck_assert_msg(amigo_mission_world_create(&SC, &w, &eb) == AMIGO_OK, "%s", eb.msg);
     amigo_mission *m = NULL;
-    ck_assert_msg(amigo_mission_create(w, &SC, 0, 0, &m, &eb) == AMIGO_OK, "%s", eb.msg);
+    /* the robot model comes from the caller (programs: the URDF); a missing or invalid one is refused */
+    amigo_robot_params rp = amigo_robot_params_default();
+    ck_assert_int_eq(amigo_mission_create(w, &SC, NULL, 0, 0, &m, &eb), AMIGO_ERR_NULL);
+    amigo_robot_params bad = rp;
+    bad.mass_kg = 0.0;
+    ck_assert_int_eq(amigo_mission_create(w, &SC, &bad, 0, 0, &m, &eb), AMIGO_ERR_PARAM);
+    bad = rp;
+    bad.J_B_kgm2[0] = NAN;
+    ck_assert_int_lt(amigo_mission_create(w, &SC, &bad, 0, 0, &m, &eb), 0);
+    ck_assert_ptr_null(m);
+    ck_assert_msg(amigo_mission_create(w, &SC, &rp, 0, 0, &m, &eb) == AMIGO_OK, "%s", eb.msg);
     memset(r, 0, sizeof *r);
     ck_assert_int_eq(amigo_mission_set_callbacks(m, rec_event, rec_sample, r), AMIGO_OK);
     ck_assert_int_eq(amigo_mission_run(m), AMIGO_INFO_EVENT);
@@ -321,7 +331,8 @@ START_TEST(null_arguments)
     ck_assert_int_eq(amigo_mission_world_create(&SC, &w, &eb), AMIGO_ERR_PARAM); /* no robots */
     SC.params.dt_s = -1;
     ck_assert_int_eq(amigo_mission_world_create(&SC, &w, &eb), AMIGO_ERR_PARAM);
-    ck_assert_int_eq(amigo_mission_create(NULL, &SC, 0, 0, &m, &eb), AMIGO_ERR_NULL);
+    amigo_robot_params rp = amigo_robot_params_default();
+    ck_assert_int_eq(amigo_mission_create(NULL, &SC, &rp, 0, 0, &m, &eb), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_mission_step(NULL), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_mission_run(NULL), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_mission_set_callbacks(NULL, NULL, NULL, NULL), AMIGO_ERR_NULL);
