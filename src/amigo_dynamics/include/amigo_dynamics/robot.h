@@ -32,8 +32,13 @@
  *   dm_prop/dt = sum_i T_i / (Isp g0)
  *   ds_k/dt = contact.h stick-spring rates
  *
- * Mass properties come only through amigo_robot_params. Filling it from the URDF (urdf_model.h,
- * amigo_urdf_model, done by the ROS side's adapter): mass_kg = mass_kg; J_B_kgm2 = J_C_B_kgm2;
+ * Mass properties come only through amigo_robot_params, and PROGRAMS TAKE THEM FROM THE URDF: every
+ * program (the dynamics node, amigo_sim, amigo_bench_mission, amigo_attitude, amigo_hop) loads
+ * urdf/amigo.urdf with amigo_urdf_model_load_file() and calls amigo_urdf_model_fill_robot_params()
+ * (urdf_model.h, library amigo_urdf, C++ over urdfdom; this core stays free of urdfdom and takes the
+ * filled struct from its caller). amigo_robot_params_default() is a documented stand-in for core unit
+ * tests only; its numbers are the URDF's, and test_urdf_model.c checks that they still match it.
+ * What the fill does (urdf_model.h, amigo_urdf_model): mass_kg = mass_kg; J_B_kgm2 = J_C_B_kgm2;
  * J_wheel_kgm2, wheel_axis_B, wheel_speed_max_radps (when > 0) as named; r_nozzle_B_m[i] =
  * r_nozzle_B_m[i] - r_CM_B_m; thrust_axis_B[i] = thrust_axis_B[i]; contact_shape.r_corner_B_m[k] =
  * cube_corners_B_m[k] - r_CM_B_m (n_corners = 8); contact_shape.r_sphere_B_m = r_sphere_B_m - r_CM_B_m;
@@ -70,7 +75,9 @@ extern "C" {
 #define AMIGO_ROBOT_Y_S 15      /**< stick springs [m], 3 * AMIGO_CONTACT_MAX_POINTS values */
 #define AMIGO_ROBOT_NY (15 + 3 * AMIGO_CONTACT_MAX_POINTS) /**< state size (42) */
 
-/** Robot parameters. Start from amigo_robot_params_default(); validate with amigo_robot_params_validate(). */
+/** Robot parameters. Programs: amigo_robot_params_default() for the fields the URDF does not carry, then
+ *  amigo_urdf_model_fill_robot_params() (urdf_model.h) for the mass properties and geometry; core unit
+ *  tests may use the defaults as they are. Validate with amigo_robot_params_validate(). */
 typedef struct amigo_robot_params {
     double mass_kg;                                      /**< [kg] total mass, > 0 (URDF: 1.0655) */
     double J_B_kgm2[9];                                  /**< [kg m^2] inertia about the CoM incl. the wheel, B, row-major, SPD */
@@ -128,9 +135,12 @@ typedef struct amigo_robot_output {
     amigo_contact_output contact; /**< contact detail (zeroed without terrain) */
 } amigo_robot_output;
 
-/** @return the AMIGO robot of urdf/amigo.urdf (mass properties computed from its links: cube 0.93 kg,
- *  sphere 0.0555 kg, chip 0.02 kg, wheel 0.05 kg, 2 cameras 0.005 kg; nozzles 15/35 mm off the axis on
- *  the chip's underside; contact and actuator limits as stated in the field comments). */
+/** @return a documented default robot for CORE UNIT TESTS and for the fields the URDF does not carry
+ *  (thrust_max_n, isp_s, wheel_torque_max_nm, contact, gravity_gradient). Its mass properties and
+ *  geometry are a copy of urdf/amigo.urdf's (cube 0.93 kg, sphere 0.0555 kg, chip 0.02 kg, wheel
+ *  0.05 kg, 2 cameras 0.005 kg; nozzles 15/35 mm off the axis on the chip's underside); the Check test
+ *  test_urdf_model.c (fill_matches_defaults) fails when the copy drifts from the URDF. Programs do not
+ *  rely on the copy: they get the real values from the URDF through amigo_urdf_model_fill_robot_params(). */
 amigo_robot_params amigo_robot_params_default(void);
 
 /** @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_PARAM (any field out of range; inertia via

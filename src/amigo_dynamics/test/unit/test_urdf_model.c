@@ -193,6 +193,49 @@ START_TEST(test_fill_robot_params)
 }
 END_TEST
 
+START_TEST(test_fill_matches_defaults)
+{
+    /* robot.c's amigo_robot_params_default() carries a copy of the URDF's mass properties and geometry for
+       core unit tests; programs take them from the URDF. This fails when the copy drifts from the URDF.
+       Every URDF-derived field of the filled struct is poisoned with NaN first, so a field the fill does not
+       write cannot pass by accident. Tolerances: the URDF prints 12 significant digits and robot.c's
+       constants have 11 to 16, so rtol 1e-9 (mass, inertia) and atol 1e-10 m (positions, axes) hold with
+       margin while a 1 g mass change (1e-3 relative) or a 0.1 mm shift fails. */
+    amigo_urdf_model m = load_ok();
+    const amigo_robot_params d = amigo_robot_params_default();
+    amigo_robot_params u = d;
+    u.mass_kg = NAN;
+    for (int k = 0; k < 9; ++k) u.J_B_kgm2[k] = NAN;
+    u.J_wheel_kgm2 = NAN;
+    u.wheel_speed_max_radps = NAN;
+    for (int a = 0; a < 3; ++a) {
+        u.wheel_axis_B[a] = NAN;
+        u.contact_shape.r_sphere_B_m[a] = NAN;
+        for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) u.r_nozzle_B_m[i][a] = u.thrust_axis_B[i][a] = NAN;
+        for (int k = 0; k < 8; ++k) u.contact_shape.r_corner_B_m[k][a] = NAN;
+    }
+    u.contact_shape.sphere_radius_m = NAN;
+    u.contact_shape.n_corners = 0;
+    ck_assert_int_eq(amigo_urdf_model_fill_robot_params(&m, &u), AMIGO_OK);
+    ck_close(d.mass_kg, u.mass_kg, RTOL, 0);
+    for (int k = 0; k < 9; ++k) ck_close(d.J_B_kgm2[k], u.J_B_kgm2[k], RTOL, 1e-12);
+    ck_close(d.J_wheel_kgm2, u.J_wheel_kgm2, RTOL, 0);
+    ck_close(d.wheel_speed_max_radps, u.wheel_speed_max_radps, RTOL, 0);
+    for (int a = 0; a < 3; ++a) {
+        ck_close(d.wheel_axis_B[a], u.wheel_axis_B[a], 0, ATOL_M);
+        ck_close(d.contact_shape.r_sphere_B_m[a], u.contact_shape.r_sphere_B_m[a], 0, ATOL_M);
+        for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) {
+            ck_close(d.r_nozzle_B_m[i][a], u.r_nozzle_B_m[i][a], 0, ATOL_M);
+            ck_close(d.thrust_axis_B[i][a], u.thrust_axis_B[i][a], 0, ATOL_M);
+        }
+    }
+    ck_assert_uint_eq(u.contact_shape.n_corners, d.contact_shape.n_corners);
+    for (size_t k = 0; k < d.contact_shape.n_corners; ++k)
+        for (int a = 0; a < 3; ++a) ck_close(d.contact_shape.r_corner_B_m[k][a], u.contact_shape.r_corner_B_m[k][a], 0, ATOL_M);
+    ck_close(d.contact_shape.sphere_radius_m, u.contact_shape.sphere_radius_m, 0, ATOL_M);
+}
+END_TEST
+
 static const char *MINI_HEAD = "<?xml version=\"1.0\"?><robot name=\"t\"><link name=\"base_link\"/>";
 
 START_TEST(test_errors_untouched)
@@ -261,6 +304,7 @@ int main(void)
     tcase_add_test(tc, test_errors_untouched);
     tcase_add_test(tc, test_sphere_geometry_required);
     tcase_add_test(tc, test_fill_robot_params);
+    tcase_add_test(tc, test_fill_matches_defaults);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
