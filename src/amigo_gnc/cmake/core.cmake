@@ -31,9 +31,11 @@ add_test(NAME amigo_gnc_hop_cli_check
          COMMAND bash "${AMIGO_GNC_DIR}/test/scripts/hop_cli_check.sh" "${CMAKE_BINARY_DIR}/bin")
 set_tests_properties(amigo_gnc_hop_cli_check PROPERTIES LABELS core TIMEOUT 300)
 
-# amigo_attitude reads the robot's inertia and nozzle arms from urdf/amigo.urdf through amigo_urdf
-# (urdfdom adapter of amigo_dynamics, kept outside the C cores).
+# amigo_attitude reads the robot's inertia and nozzle arms, amigo_hop its default mass, from
+# urdf/amigo.urdf through amigo_urdf (urdfdom adapter of amigo_dynamics, kept outside the C cores).
 include("${AMIGO_GNC_DIR}/../amigo_dynamics/cmake/urdf.cmake")
 get_filename_component(_amigo_gnc_repo "${AMIGO_GNC_DIR}/../.." REALPATH)
-target_link_libraries(amigo_attitude PRIVATE amigo_urdf)
-target_compile_definitions(amigo_attitude PRIVATE AMIGO_URDF_FILE="${_amigo_gnc_repo}/urdf/amigo.urdf")
+foreach(_t amigo_attitude amigo_hop)
+  target_link_libraries(${_t} PRIVATE amigo_urdf)
+  target_compile_definitions(${_t} PRIVATE AMIGO_URDF_FILE="${_amigo_gnc_repo}/urdf/amigo.urdf")
+endforeach()

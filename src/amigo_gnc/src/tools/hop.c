@@ -8,9 +8,14 @@
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/polygrav.h"
 #include "amigo_dynamics/shape.h"
+#include "amigo_dynamics/urdf_model.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/planner.h"
 #include "amigo_tool.h"
+
+#ifndef AMIGO_URDF_FILE
+#define AMIGO_URDF_FILE "urdf/amigo.urdf"
+#endif
 
 #define MAX_POINTS 64
 #define MAX_LEGS 256
@@ -38,7 +43,9 @@ static void usage(FILE *f)
             "  --tof S             [s] impulsive time of flight of every hop (default: least propellant)\n"
             "  --max-hop M         [m] longest single hop; longer legs are split (default 150)\n"
             "  --thrust N          [N] total burn thrust (default 2.4e-4 = 8 x 30 uN)\n"
-            "  --mass KG           [kg] robot mass (default 1.055459)\n"
+            "  --mass KG           [kg] robot mass (default: the total mass of the --urdf robot model)\n"
+            "  --urdf FILE         robot model read through urdfdom for the default mass\n"
+            "                      (default " AMIGO_URDF_FILE ")\n"
             "  --isp S             [s] specific impulse (default 60, assumed)\n"
             "  --cone-deg D        [deg] launch cone half-angle about the normal (default 60)\n"
             "  --escape-frac F     [-] escape guard: inertial speed after the burn <= F sqrt(2U) (default 0.9)\n"
@@ -88,6 +95,8 @@ int main(int argc, char **argv)
     static const char prog[] = "amigo hop";
     int have_from = 0, have_to = 0, n_via = 0, n_trade = 0, n_path = 0;
     double tof = 0.0, from[3], to[3], via[MAX_POINTS][3];
+    const char *urdf = AMIGO_URDF_FILE;
+    int have_mass = 0;
     amigo_planner_params pp = amigo_planner_params_default();
     amigo_tool_body_opts bo = amigo_tool_body_opts_init();
     const unsigned accept = AMIGO_TOOL_OPT_SHAPE | AMIGO_TOOL_OPT_GM | AMIGO_TOOL_OPT_PERIOD;
@@ -106,6 +115,7 @@ int main(int argc, char **argv)
         if (i + 1 >= argc) return bad("missing value after", a);
         const char *v = argv[++i];
         double x;
+        if (strcmp(a, "--urdf") == 0) { urdf = v; continue; }
         if (strcmp(a, "--from") == 0) { if (amigo_tool_parse_vec(v, 3, from)) return bad("--from needs x,y,z", v); have_from = 1; }
         else if (strcmp(a, "--to") == 0) { if (amigo_tool_parse_vec(v, 3, to)) return bad("--to needs x,y,z", v); have_to = 1; }
         else if (strcmp(a, "--via") == 0) {
@@ -124,7 +134,7 @@ int main(int argc, char **argv)
             }
             else if (strcmp(a, "--max-hop") == 0) pp.max_hop_m = x;
             else if (strcmp(a, "--thrust") == 0) pp.thrust_N = x;
-            else if (strcmp(a, "--mass") == 0) pp.mass_kg = x;
+            else if (strcmp(a, "--mass") == 0) { pp.mass_kg = x; have_mass = 1; }
             else if (strcmp(a, "--isp") == 0) pp.isp_s = x;
             else if (strcmp(a, "--cone-deg") == 0) pp.cone_half_angle_rad = x * AMIGO_PI / 180.0;
             else if (strcmp(a, "--escape-frac") == 0) pp.escape_speed_frac = x;
@@ -134,6 +144,18 @@ int main(int argc, char **argv)
     if (bo.shape == NULL) return bad("--shape is required", NULL);
     if (!have_from || !have_to) return bad("--from and --to are required", NULL);
     if (!(tof >= 0.0)) return bad("--tof must be > 0 (or 0: least propellant)", NULL);
+    if (!have_mass) {
+        /* the robot's mass from the robot model (issue 2 item 5: from the URDF, not a copied number) */
+        amigo_urdf_model um;
+        amigo_errbuf ub = {{0}};
+        amigo_status us = amigo_urdf_model_load_file(urdf, NULL, &um, &ub);
+        if (us != AMIGO_OK) {
+            fprintf(stderr, "amigo hop: cannot read the robot model %s: %s (%s); give --urdf FILE or --mass KG (see --help)\n",
+                    urdf, ub.msg[0] ? ub.msg : "", amigo_status_str(us));
+            return 2;
+        }
+        pp.mass_kg = um.mass_kg;
+    }
 
     amigo_tool_body body;
     if (amigo_tool_body_load(prog, &bo, &body) != AMIGO_TOOL_LOADED) return 2; /* bad argument or shape file */

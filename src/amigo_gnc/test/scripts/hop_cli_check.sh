@@ -29,6 +29,9 @@ expect 2 "--tof must be > 0" "$H" --shape $body --from 0,0,200 --to 10,0,200 --t
 expect 2 "invalid planner parameter" "$H" --shape $body --from 0,0,200 --to 10,0,200 --cone-deg 120
 expect 2 "unknown option" "$H" --shape $body --from 0,0,200 --to 10,0,200 --bogus 1
 expect 1 "would escape" "$H" --shape $body --from -20,0,200 --to 20,0,200 --escape-frac 0.01
+# the default mass comes from the URDF: an unreadable one is bad input; --mass overrides it (not read then)
+expect 2 "cannot read the robot model" "$H" --shape $body --from -20,0,200 --to 20,0,200 --urdf "$tmp/none.urdf"
+expect 1 "would escape" "$H" --shape $body --from -20,0,200 --to 20,0,200 --escape-frac 0.01 --urdf "$tmp/none.urdf" --mass 1.06
 expect 1 "project onto the same surface point" "$H" --shape $body --from 0,0,200 --to 0,0,200
 if "$H" --shape $body --from -20,0,200 --via 0,0,200 --to 20,0,200 >"$tmp/plan.json" 2>"$tmp/err"; then
   python3 - "$tmp/plan.json" <<'PY' && ok "JSON keys as issue 5 item 5" || ko "JSON keys"
