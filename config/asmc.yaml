@@ -2,7 +2,9 @@
 # (src/amigo_gnc/src/core/asmc.c); the attitude tool reads this file with --gains, the attitude controller
 # node loads it into its private namespace. The paper gives no gains: these were tuned in the free-flight
 # simulation (amigo_attitude) at 30 uN per nozzle, arms 15/35 mm (torque levels 4.5e-7, 1.05e-6, 1.5e-6
-# N m), robot inertia Jxx = Jyy = 0.02680, Jzz = 0.01091 kg m^2 (config/robot_defaults.yaml).
+# N m), robot inertia Jxx = Jyy = 0.02680, Jzz = 0.01091 kg m^2 (the hand model without cameras,
+# amigo_attsim_robot_inertia() in src/amigo_gnc/src/core/attsim.c; the URDF robot, urdf/amigo.urdf, has
+# Jxx = Jyy = 0.0374, Jzz = 0.01086 kg m^2 and is what the programs fly: src/amigo_gnc/CONTROL.md).
 #
 # Physics that sets them: the chip's largest torque gives a = u_max / Jxx = 5.6e-5 rad/s^2 on x and y
 # (nulling 0.075 rad/s takes ~1340 s), the wheel (1e-4 N m) ~9e-3 rad/s^2 on z.

@@ -95,7 +95,8 @@ typedef struct amigo_attsim_result {
 } amigo_attsim_result;
 
 /**
- * Defaults: the AMIGO robot of config/robot_defaults.yaml (amigo_attsim_robot_inertia()), the ASMC
+ * Defaults: the hand-model AMIGO robot of amigo_attsim_robot_inertia() (no cameras; programs take the
+ * URDF's mass properties instead, see amigo_attitude), the ASMC
  * and actuator defaults, identity target, h = 0.25 s, t_end = 6000 s, bands 0.01 / 2e-4 rad/s.
  */
 amigo_attsim_params amigo_attsim_params_default(void);
@@ -107,8 +108,10 @@ amigo_status amigo_attsim_params_validate(const amigo_attsim_params *p);
  * Default robot inertia about its CoM: a 1.0 kg, 10 cm uniform cube (wheel included) with a 1 m
  * diameter Mylar thin spherical shell (1.27e-5 m x 1390 kg/m^3 -> 0.05547 kg) resting on the cube's
  * top face (sphere centre 0.55 m above the cube centre). Body z = cube axis toward the sphere.
- * Results (config/robot_defaults.yaml): m = 1.055459 kg, CoM 0.028899 m above the cube centre,
- * Jxx = Jyy = 0.026804 kg m^2, Jzz = 0.010910 kg m^2, products 0.
+ * Results: m = 1.055459 kg, CoM 0.028899 m above the cube centre,
+ * Jxx = Jyy = 0.026804 kg m^2, Jzz = 0.010910 kg m^2, products 0. This hand model omits the cameras and
+ * the chip / wheel split of urdf/amigo.urdf (m = 1.06546 kg, Jxx = 0.037385 kg m^2), which is the
+ * robot the programs fly (urdf_model.h).
  * @param J_B_kgm2 out [kg m^2] row-major; @param mass_kg out (may be NULL); @param com_above_cube_m out (may be NULL)
  */
 void amigo_attsim_robot_inertia(double J_B_kgm2[9], double *mass_kg, double *com_above_cube_m);

@@ -259,7 +259,7 @@ START_TEST(robot_inertia_closed_form)
     ck_assert(fabs(J[8] - jzz) <= 1e-12 * jzz);
     ck_assert(fabs(J[0] - jxx) <= 1e-12 * jxx && fabs(J[4] - jxx) <= 1e-12 * jxx);
     ck_assert(J[1] == 0.0 && J[2] == 0.0 && J[5] == 0.0);
-    /* the documented numbers (config/robot_defaults.yaml) */
+    /* the documented numbers (attsim.h amigo_attsim_robot_inertia(), src/amigo_gnc/CONTROL.md) */
     ck_assert(fabs(J[0] - 0.026804) <= 5e-7 && fabs(J[8] - 0.010910) <= 5e-7 && fabs(m - 1.055459) <= 5e-7);
     amigo_attsim_robot_inertia(J, NULL, NULL);
 }
