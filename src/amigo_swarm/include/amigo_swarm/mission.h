@@ -252,6 +252,51 @@ amigo_status amigo_mission_plan_burn(const amigo_mission_world *w, const double 
                                      const double aim_A_m[3], double a_T_mps2, double tof_s, double h_s,
                                      double refresh_m, amigo_mission_burn_plan *out);
 
+/**
+ * Navigation (issue 8 item 1; scenario params.navigation).
+ *
+ * - `truth` (default): every hop is planned from the true state.
+ * - `tracking`: at every tracking epoch the mothership's EKF estimate (tracker.h) of each robot's
+ *   inflatable centre is sent up over the modelled link (an estimate the link budget refuses does not
+ *   arrive). When a hop is planned the robot takes the last delivered estimate, moves it from the
+ *   inflatable centre to its CoM with its own attitude, projects it onto the surface (the robot knows
+ *   it rests on the ground) at its own locally sensed height above it: that is its believed launch
+ *   point. The offset belief - truth is then held for the whole hop (dead reckoning with perfect
+ *   relative sensing: the pop-up, the ORIENT re-plans and the burn re-targeting all start from the
+ *   believed position; the flown dynamics stay truth), so the landing error includes the navigation
+ *   error. Local sensing (altitude, contact, attitude, speed) stays truth.
+ *   - no estimate delivered yet (never seen): the hop is planned from truth, event
+ *     "navigation: no track estimate yet ...";
+ *   - no measurement since the robot's last landing (hidden since): dead reckoning, the offset of the
+ *     last fix is carried (an optimistic model: the uncertainty does not grow), event
+ *     "navigation: no mothership fix since the landing ...".
+ *   The tracking epoch measures the states at the epoch time before the robots step.
+ */
+typedef enum amigo_mission_nav_source {
+    AMIGO_MISSION_NAV_NONE = 0,           /**< no hop planned yet */
+    AMIGO_MISSION_NAV_TRUTH = 1,          /**< navigation: truth */
+    AMIGO_MISSION_NAV_TRACKING = 2,       /**< planned from a fresh track estimate */
+    AMIGO_MISSION_NAV_FALLBACK = 3,       /**< tracking wanted, no estimate yet: truth */
+    AMIGO_MISSION_NAV_DEAD_RECKONING = 4  /**< tracking wanted, no fix since the last landing: offset carried */
+} amigo_mission_nav_source;
+
+/** Navigation of a robot's last planned hop, and counts over the run. */
+typedef struct amigo_mission_nav_info {
+    amigo_mission_nav_source source;   /**< what the last plan used */
+    double t_s;                        /**< [s] time of the last plan */
+    double planned_launch_A_m[3];      /**< [m] believed launch point (surface), asteroid_fixed */
+    double true_launch_A_m[3];         /**< [m] true launch point (surface projection of the true CoM) */
+    double estimate_error_m;           /**< [m] |estimate - true inflatable centre| used (NaN unless TRACKING) */
+    double sigma_m;                    /**< [m] sqrt(trace P_rr) of that estimate (NaN unless TRACKING) */
+    unsigned long n_truth, n_tracking, n_fallback, n_dead_reckoning; /**< [-] plans of each source */
+} amigo_mission_nav_info;
+
+/**
+ * Navigation of robot @p i (see "Navigation" above).
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE
+ */
+amigo_status amigo_mission_robot_nav_get(const amigo_mission *m, size_t i, amigo_mission_nav_info *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -78,6 +78,18 @@ typedef struct amigo_scenario_robot {
     int site_line[AMIGO_SCENARIO_MAX_SITES];            /**< [-] line of each site */
 } amigo_scenario_robot;
 
+/** Where the robot's planner takes its own position from (params.navigation). */
+typedef enum amigo_scenario_navigation {
+    AMIGO_SCENARIO_NAV_TRUTH = 0,    /**< `truth`: the true state (default) */
+    AMIGO_SCENARIO_NAV_TRACKING = 1  /**< `tracking`: the mothership's track estimate delivered over the link */
+} amigo_scenario_navigation;
+
+/** Cost of a robot -> site leg when a site pool is assigned (params.assignment_cost). */
+typedef enum amigo_scenario_assignment_cost {
+    AMIGO_SCENARIO_COST_DISTANCE = 0, /**< `distance`: straight-line distance [m] (default, cheap) */
+    AMIGO_SCENARIO_COST_HOP = 1       /**< `hop`: the runner's burn planner's delta-v [m/s] of the hop(s) */
+} amigo_scenario_assignment_cost;
+
 /** Physical and numerical parameters (the `params:` mapping; keys are the field names). */
 typedef struct amigo_scenario_params {
     /* regolith (contact.h) */
@@ -115,6 +127,10 @@ typedef struct amigo_scenario_params {
     int upright_mode;         /**< [-] 0: pop-up glue (lift-off along body +z, ASMC in flight); 1: the
                                    up-righting controller of amigo_gnc/upright.h (eq 47) on both chip
                                    axes while in contact (default 0) */
+    amigo_scenario_navigation navigation; /**< YAML `navigation: truth | tracking`: the position each hop is
+                                   planned from (mission.h "Navigation"; default truth) */
+    amigo_scenario_assignment_cost assignment_cost; /**< YAML `assignment_cost: distance | hop`: the cost by
+                                   which site_pool_m is assigned and ordered (coord.h; default distance) */
 } amigo_scenario_params;
 
 /** Monte Carlo dispersions (the `dispersions:` mapping). Each run draws from them with its own seed. */

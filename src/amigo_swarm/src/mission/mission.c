@@ -398,6 +398,15 @@ typedef struct mrobot {
     double next_sample_t;
     int last_mode;
     amigo_mission_robot_stats st;
+    /* navigation (params.navigation = tracking, see mission.h "Navigation") */
+    int nav_have_est;        /* an estimate was delivered over the link */
+    double nav_est_A_m[3];   /* [m] last delivered inflatable-centre estimate, asteroid_fixed */
+    double nav_sigma_m;      /* [m] sqrt(trace P_rr) of it */
+    double nav_fix_t;        /* [s] last delivered estimate that a measurement updated (-inf: none) */
+    double nav_rest_t;       /* [s] the robot's last landing (0 at the start) */
+    int nav_active;          /* the belief offset applies */
+    double nav_off_A_m[3];   /* [m] belief - truth of the CoM position (constant over a hop) */
+    amigo_mission_nav_info nav;
 } mrobot;
 
 struct amigo_mission {
@@ -573,11 +582,88 @@ static void sample_of(const mrobot *r, double t, amigo_mission_sample *s)
     s->in_contact = r->in_contact;
 }
 
-/* plan the next leg from the robot's rest position toward site k */
+/* the robot's belief of its CoM position: truth, or truth + the navigation offset of this hop */
+static const double *belief_r(const mrobot *r, double buf[3])
+{
+    if (!r->nav_active) return r->y + AMIGO_ROBOT_Y_R;
+    amigo_v3_add(buf, r->y + AMIGO_ROBOT_Y_R, r->nav_off_A_m);
+    return buf;
+}
+
+/* navigation fix at planning time (mission.h "Navigation"): sets nav_active / nav_off_A_m and r->nav */
+static void navigation_fix(amigo_mission *m, mrobot *r)
+{
+    const double *x = r->y + AMIGO_ROBOT_Y_R;
+    amigo_surface_point tp;
+    amigo_mission_nav_info *ni = &r->nav;
+    ni->t_s = m->t;
+    ni->sigma_m = NAN;
+    ni->estimate_error_m = NAN;
+    if (amigo_surface_closest(m->w->bvh, x, &tp) < 0) { r->nav_active = 0; ni->source = AMIGO_MISSION_NAV_TRUTH; return; }
+    amigo_v3_copy(ni->true_launch_A_m, tp.p_PO_A_m);
+    amigo_v3_copy(ni->planned_launch_A_m, tp.p_PO_A_m);
+    if (m->sc.params.navigation != AMIGO_SCENARIO_NAV_TRACKING) {
+        r->nav_active = 0;
+        ni->source = AMIGO_MISSION_NAV_TRUTH;
+        ni->n_truth++;
+        return;
+    }
+    if (!r->nav_have_est) {
+        r->nav_active = 0;
+        ni->source = AMIGO_MISSION_NAV_FALLBACK;
+        ni->n_fallback++;
+        emit(m, r->index, "navigation: no track estimate yet (not seen by the mothership): planning from truth");
+        return;
+    }
+    if (r->nav_fix_t < r->nav_rest_t) {
+        /* no measurement since the robot came down: dead reckoning, the offset of the last fix carried */
+        ni->source = AMIGO_MISSION_NAV_DEAD_RECKONING;
+        ni->n_dead_reckoning++;
+        double b[3];
+        const double *xb = belief_r(r, b);
+        amigo_surface_point bp;
+        if (amigo_surface_closest(m->w->bvh, xb, &bp) >= 0) amigo_v3_copy(ni->planned_launch_A_m, bp.p_PO_A_m);
+        emit(m, r->index, "navigation: no mothership fix since the landing at %.0f s (last fix %.0f s): dead reckoning, "
+             "offset %.2f m carried", r->nav_rest_t, isfinite(r->nav_fix_t) ? r->nav_fix_t : -1.0,
+             r->nav_active ? amigo_v3_norm(r->nav_off_A_m) : 0.0);
+        return;
+    }
+    /* tracked: the estimate of the inflatable centre -> CoM (own attitude), projected onto the surface,
+     * at the robot's own (locally sensed) height above it */
+    double c[3], com[3];
+    amigo_q_rotate(c, r->y + AMIGO_ROBOT_Y_Q, r->p.contact_shape.r_sphere_B_m);
+    amigo_v3_sub(com, r->nav_est_A_m, c);
+    amigo_surface_point ep;
+    if (amigo_surface_closest(m->w->bvh, com, &ep) < 0) {
+        r->nav_active = 0;
+        ni->source = AMIGO_MISSION_NAV_FALLBACK;
+        ni->n_fallback++;
+        emit(m, r->index, "navigation: track estimate not usable (surface projection failed): planning from truth");
+        return;
+    }
+    double xb[3], e[3];
+    amigo_v3_axpy(xb, ep.p_PO_A_m, tp.signed_distance_m, ep.n_A);
+    amigo_v3_sub(r->nav_off_A_m, xb, x);
+    r->nav_active = 1;
+    amigo_v3_copy(ni->planned_launch_A_m, ep.p_PO_A_m);
+    amigo_v3_add(c, x, c); /* true inflatable centre */
+    amigo_v3_sub(e, r->nav_est_A_m, c);
+    ni->estimate_error_m = amigo_v3_norm(e);
+    ni->sigma_m = r->nav_sigma_m;
+    ni->source = AMIGO_MISSION_NAV_TRACKING;
+    ni->n_tracking++;
+    amigo_v3_sub(e, ep.p_PO_A_m, tp.p_PO_A_m);
+    emit(m, r->index, "navigation: planning from the track (fix at %.0f s): launch point %.2f m from the true one, "
+         "estimate error %.2f m, sigma %.2f m", r->nav_fix_t, amigo_v3_norm(e), ni->estimate_error_m, ni->sigma_m);
+}
+
+/* plan the next leg from the robot's rest position (truth, or its belief: params.navigation) toward site k */
 static void plan_leg(amigo_mission *m, mrobot *r)
 {
     const amigo_scenario_params *P = &m->sc.params;
-    const double *x = r->y + AMIGO_ROBOT_Y_R;
+    navigation_fix(m, r);
+    double xbuf[3];
+    const double *x = belief_r(r, xbuf);
     amigo_surface_point cur, tgt;
     r->plan_ready = r->plan_failed = 0;
     if (amigo_surface_closest(m->w->bvh, x, &cur) < 0) { r->plan_failed = 1; return; }
@@ -663,7 +749,8 @@ static void replan_orient(amigo_mission *m, mrobot *r)
     double y[AMIGO_ORBIT_N_STM], zero[3] = { 0, 0, 0 };
     m->plan.a_T = r->a_T;
     amigo_field_cache_reset(&m->plan.gc);
-    if (plan_fly(&m->plan, m->plan_ode, 10.0, r->y + AMIGO_ROBOT_Y_R, r->y + AMIGO_ROBOT_Y_V, zero, tau, y) < 0) return;
+    double xbuf[3];
+    if (plan_fly(&m->plan, m->plan_ode, 10.0, belief_r(r, xbuf), r->y + AMIGO_ROBOT_Y_V, zero, tau, y) < 0) return;
     amigo_mission_burn_plan bp;
     amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, y, y + 3, r->aim, r->a_T, r->tof_nom, 10.0, 0.25, 8, &bp);
     if (st < 0) return;
@@ -694,7 +781,8 @@ static void tilted_frame(const double q_AS[4], const double n[3], const double v
 /* at BURN entry: re-target from the actual state; the burn is flown along the actual body +z */
 static void start_burn(amigo_mission *m, mrobot *r)
 {
-    const double *x = r->y + AMIGO_ROBOT_Y_R, *v = r->y + AMIGO_ROBOT_Y_V;
+    double xbuf[3];
+    const double *x = belief_r(r, xbuf), *v = r->y + AMIGO_ROBOT_Y_V;
     amigo_mission_burn_plan bp;
     amigo_status st = plan_burn_impl(m->w, m->plan_ode, &m->plan, x, v, r->aim, r->a_T, r->tof_nom, 5.0, 0.05, 12, &bp);
     double zB[3] = { 0, 0, 1 }, zA[3];
@@ -804,6 +892,7 @@ static void on_landed(amigo_mission *m, mrobot *r)
     double e = amigo_v3_norm(d);
     if (r->st.n_landing < AMIGO_MISSION_MAX_HOPS) r->st.landing_errors_m[r->st.n_landing++] = e;
     r->leg_valid = 0;
+    r->nav_rest_t = m->t;
     double ds[3];
     amigo_v3_sub(ds, sp.p_PO_A_m, r->site[r->k]);
     double es = amigo_v3_norm(ds);
@@ -1104,6 +1193,53 @@ static amigo_status ode_for(mrobot *r, double h, amigo_ode **out)
     return amigo_ode_create(&p, robot_rhs, NULL, robot_proj, r, out);
 }
 
+/* params.assignment_cost = hop: the cost of a leg from -> to (both surface points) for robot i is the
+ * delta-v [m/s] of the runner's own burn planner (plan_burn_impl, as plan_leg: from rest at the rest height
+ * over `from` to the rest height over the first hop's end, coast f sqrt(2 D / g), steeper arcs tried when
+ * the launch leaves the cone), times the number of hops the leg is split into (max_hop_m; every sub-hop
+ * is costed as the first). +INFINITY when no arc within the cone and the escape fraction exists. The
+ * pop-up (the same for every hop) is not included. */
+static amigo_status hop_cost_dv(void *user, size_t robot, const double from_A_m[3], const double to_A_m[3], double *cost)
+{
+    amigo_mission *m = (amigo_mission *)user;
+    if (!m || !from_A_m || !to_A_m || !cost) return AMIGO_ERR_NULL;
+    if (!amigo_v3_isfinite(from_A_m) || !amigo_v3_isfinite(to_A_m)) return AMIGO_ERR_NONFINITE;
+    if (robot >= m->n) return AMIGO_ERR_RANGE;
+    const amigo_scenario_params *P = &m->sc.params;
+    double d[3];
+    amigo_v3_sub(d, to_A_m, from_A_m);
+    double D = amigo_v3_norm(d);
+    if (D <= 0) { *cost = 0.0; return AMIGO_OK; }
+    double nh = ceil(D / P->max_hop_m);
+    double goal[3];
+    amigo_v3_axpy(goal, from_A_m, 1.0 / nh, d);
+    amigo_surface_point a, b;
+    amigo_status st = amigo_surface_closest(m->w->bvh, from_A_m, &a);
+    if (st >= 0) st = amigo_surface_closest(m->w->bvh, goal, &b);
+    if (st < 0) return st;
+    double x[3], aim[3], geff[3], U;
+    amigo_v3_axpy(x, a.p_PO_A_m, m->h_rest, a.n_A);
+    amigo_v3_axpy(aim, b.p_PO_A_m, m->h_rest, b.n_A);
+    st = g_eff_at(m->w, x, geff, &U);
+    if (st < 0) return st;
+    double g = amigo_v3_norm(geff), v0[3] = { 0, 0, 0 };
+    amigo_v3_sub(d, aim, x);
+    double Dh = amigo_v3_norm(d), f = P->tof_factor;
+    *cost = INFINITY;
+    const mrobot *r = &m->r[robot];
+    for (int attempt = 0; attempt < 4 && g > 0; ++attempt, f *= 1.25) {
+        double tof = f * sqrt(2.0 * fmax(Dh, 0.5) / g);
+        amigo_mission_burn_plan bp;
+        if (plan_burn_impl(m->w, m->plan_ode, &m->plan, x, v0, aim, r->a_T, tof, 10.0, 0.25, 8, &bp) < 0) continue;
+        double cone = acos(fmax(-1.0, fmin(1.0, amigo_v3_dot(bp.burn_dir_A, a.n_A))));
+        if (cone > P->cone_rad) continue;
+        if (bp.speed_ratio > P->escape_fraction) break;
+        *cost = nh * amigo_v3_norm(bp.dv_A_mps);
+        break;
+    }
+    return AMIGO_OK;
+}
+
 static amigo_status plan_pool(const amigo_mission_world *w, amigo_mission *m)
 {
     const amigo_scenario *sc = &m->sc;
@@ -1120,8 +1256,10 @@ static amigo_status plan_pool(const amigo_mission_world *w, amigo_mission *m)
         amigo_v3_copy(ss + 3 * k, sp.p_PO_A_m);
     }
     if (st >= 0)
-        st = amigo_coord_plan_routes(&cp, sc->n_robots, rr, NULL, sc->n_pool, ss, NULL, amigo_coord_euclidean_cost, NULL,
-                                     wk, pl);
+        st = sc->params.assignment_cost == AMIGO_SCENARIO_COST_HOP
+                 ? amigo_coord_plan_routes(&cp, sc->n_robots, rr, NULL, sc->n_pool, ss, NULL, hop_cost_dv, m, wk, pl)
+                 : amigo_coord_plan_routes(&cp, sc->n_robots, rr, NULL, sc->n_pool, ss, NULL, amigo_coord_euclidean_cost,
+                                           NULL, wk, pl);
     for (size_t i = 0; st >= 0 && i < sc->n_robots; ++i) {
         mrobot *r = &m->r[i];
         r->n_sites = 0;
@@ -1171,10 +1309,6 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
     if (!m->tk || !m->lb) { amigo_mission_destroy(m); return AMIGO_ERR_NOMEM; }
     if (amigo_tracker_init(&m->tkp, m->n, sc->seed + run_index + 0x9e3779b97f4a7c15ULL, m->tk) < 0) m->track_failed = 1;
     for (size_t i = 0; i < 2 * m->n; ++i) amigo_link_budget_init(&m->lbp, &m->lb[i]);
-    if (sc->n_pool > 0) {
-        st = plan_pool(w, m);
-        if (st < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, st, "mission: site assignment failed"); }
-    }
     for (size_t i = 0; i < m->n; ++i) {
         mrobot *r = &m->r[i];
         const amigo_scenario_robot *sr = &sc->robots[i];
@@ -1295,6 +1429,14 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         r->next_sample_t = 0.0;
         r->last_mode = -1;
         r->liftoff_end_t = -INFINITY;
+        r->nav_fix_t = -INFINITY;
+        r->nav_rest_t = 0.0;
+    }
+    /* site pool: assigned once the robots exist (the hop cost needs their burn acceleration and rest height) */
+    if (sc->n_pool > 0) {
+        st = plan_pool(w, m);
+        if (st < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, st, "mission: site assignment failed"); }
+        for (size_t i = 0; i < m->n; ++i) m->r[i].st.sites_planned = m->r[i].n_sites;
     }
     *out = m;
     return AMIGO_OK;
@@ -1328,6 +1470,37 @@ amigo_status amigo_mission_step(amigo_mission *m)
 {
     if (!m) return AMIGO_ERR_NULL;
     if (m->finished) return AMIGO_INFO_EVENT;
+    /* mothership tracking epoch on the states at m->t (before the robots step to m->t + dt), the estimates
+     * delivered over the modelled link (an estimate the budget refuses does not arrive) */
+    if (!m->track_failed && m->t + 1e-9 >= m->t_next_track) {
+        double rt[3 * AMIGO_SCENARIO_MAX_ROBOTS];
+        int vis[AMIGO_SCENARIO_MAX_ROBOTS];
+        for (size_t i = 0; i < m->n; ++i) {
+            double c[3];
+            amigo_q_rotate(c, m->r[i].y + AMIGO_ROBOT_Y_Q, m->r[i].p.contact_shape.r_sphere_B_m);
+            amigo_v3_add(rt + 3 * i, m->r[i].y + AMIGO_ROBOT_Y_R, c);
+            vis[i] = 0;
+        }
+        amigo_status ts = amigo_tracker_step(&m->tkp, m->tk, m->t, rt, amigo_tracking_mesh_los, (void *)m->w->bvh, vis);
+        if (ts < 0) {
+            m->track_failed = 1;
+            emit(m, 0, "mothership tracker failed: %s (tracking figures unavailable)", amigo_status_str(ts));
+        }
+        for (size_t i = 0; i < m->n; ++i) {
+            int adm = 0;
+            amigo_status ls = amigo_link_budget_request(&m->lbp, &m->lb[2 * i + 1], m->t, AMIGO_MISSION_ESTIMATE_BYTES, &adm);
+            double xe[6], Pe[36];
+            int valid = 0;
+            if (ts >= 0 && ls >= 0 && adm && amigo_tracker_estimate(m->tk, i, xe, Pe, &valid) >= 0 && valid) {
+                mrobot *r = &m->r[i];
+                r->nav_have_est = 1;
+                amigo_v3_copy(r->nav_est_A_m, xe);
+                r->nav_sigma_m = sqrt(fmax(0.0, Pe[0] + Pe[7] + Pe[14]));
+                if (vis[i]) r->nav_fix_t = m->t;
+            }
+        }
+        m->t_next_track += AMIGO_MISSION_TRACK_PERIOD_S;
+    }
     for (size_t i = 0; i < m->n; ++i) {
         mrobot *r = &m->r[i];
         robot_sample(m, r, m->t);
@@ -1345,24 +1518,6 @@ amigo_status amigo_mission_step(amigo_mission *m)
             (void)amigo_link_budget_request(&m->lbp, &m->lb[2 * i], m->t, AMIGO_MISSION_TELEMETRY_BYTES, &adm);
         }
         m->t_next_tm += 1.0;
-    }
-    if (!m->track_failed && m->t + 1e-9 >= m->t_next_track) {
-        double rt[3 * AMIGO_SCENARIO_MAX_ROBOTS];
-        for (size_t i = 0; i < m->n; ++i) {
-            double c[3];
-            amigo_q_rotate(c, m->r[i].y + AMIGO_ROBOT_Y_Q, m->r[i].p.contact_shape.r_sphere_B_m);
-            amigo_v3_add(rt + 3 * i, m->r[i].y + AMIGO_ROBOT_Y_R, c);
-        }
-        amigo_status ts = amigo_tracker_step(&m->tkp, m->tk, m->t, rt, amigo_tracking_mesh_los, (void *)m->w->bvh, NULL);
-        if (ts < 0) {
-            m->track_failed = 1;
-            emit(m, 0, "mothership tracker failed: %s (tracking figures unavailable)", amigo_status_str(ts));
-        }
-        for (size_t i = 0; i < m->n; ++i) {
-            int adm = 0;
-            (void)amigo_link_budget_request(&m->lbp, &m->lb[2 * i + 1], m->t, AMIGO_MISSION_ESTIMATE_BYTES, &adm);
-        }
-        m->t_next_track += AMIGO_MISSION_TRACK_PERIOD_S;
     }
     m->t += m->sc.params.dt_s;
     size_t active = amigo_mission_n_active(m);
@@ -1448,5 +1603,13 @@ amigo_status amigo_mission_link_figures(const amigo_mission *m, double *max_byte
     if (st < 0) return st;
     *max_bytes_per_s_per_robot = f.max_bytes_per_s_per_robot;
     *lost_commands = f.lost_commands;
+    return AMIGO_OK;
+}
+
+amigo_status amigo_mission_robot_nav_get(const amigo_mission *m, size_t i, amigo_mission_nav_info *out)
+{
+    if (!m || !out) return AMIGO_ERR_NULL;
+    if (i >= m->n) return AMIGO_ERR_RANGE;
+    *out = m->r[i].nav;
     return AMIGO_OK;
 }

@@ -49,6 +49,8 @@ amigo_scenario_params amigo_scenario_params_default(void)
     p.upright_tilt_rad = 0.6;
     p.csv_every_s = 5.0;
     p.upright_mode = 0;
+    p.navigation = AMIGO_SCENARIO_NAV_TRUTH;
+    p.assignment_cost = AMIGO_SCENARIO_COST_DISTANCE;
     return p;
 }
 
@@ -66,7 +68,7 @@ amigo_status amigo_scenario_default(amigo_scenario *sc)
 
 /* ------------------------------------------------------------------ key tables */
 
-typedef enum { K_DOUBLE, K_INT, K_PATH } key_type;
+typedef enum { K_DOUBLE, K_INT, K_PATH, K_ENUM } key_type;
 typedef struct {
     const char *name;
     key_type type;
@@ -84,6 +86,23 @@ static const key_def PARAM_KEYS[] = {
     { "max_correction_hops", K_INT, offsetof(amigo_scenario_params, max_correction_hops) },
     PD(site_surface_tol_m), PD(upright_tilt_rad), PD(csv_every_s),
     { "upright_mode", K_INT, offsetof(amigo_scenario_params, upright_mode) },
+    { "navigation", K_ENUM, offsetof(amigo_scenario_params, navigation) },
+    { "assignment_cost", K_ENUM, offsetof(amigo_scenario_params, assignment_cost) },
+};
+
+/* the words of the K_ENUM keys, in enum order (NULL-terminated) */
+typedef struct {
+    const char *key;
+    const char *const *words;
+    const char *expected;
+} enum_def;
+static const char *const NAV_WORDS[] = { "truth", "tracking", NULL };
+static const char *const COST_WORDS[] = { "distance", "hop", NULL };
+_Static_assert(sizeof(amigo_scenario_navigation) == sizeof(int) && sizeof(amigo_scenario_assignment_cost) == sizeof(int),
+               "K_ENUM fields are stored as int");
+static const enum_def ENUM_KEYS[] = {
+    { "navigation", NAV_WORDS, "expected truth or tracking" },
+    { "assignment_cost", COST_WORDS, "expected distance or hop" },
 };
 #undef PD
 #define DD(f) { #f, K_DOUBLE, offsetof(amigo_scenario_dispersions, f) }
@@ -139,6 +158,10 @@ amigo_status amigo_scenario_validate(const amigo_scenario *sc, amigo_errbuf *e)
         return bad(e, "params", "upright_tilt_rad", "must be in (0, pi)");
     if (!(p->csv_every_s >= p->dt_s)) return bad(e, "params", "csv_every_s", "must be >= dt_s");
     if (p->upright_mode != 0 && p->upright_mode != 1) return bad(e, "params", "upright_mode", "must be 0 or 1");
+    if (p->navigation != AMIGO_SCENARIO_NAV_TRUTH && p->navigation != AMIGO_SCENARIO_NAV_TRACKING)
+        return bad(e, "params", "navigation", "must be truth or tracking");
+    if (p->assignment_cost != AMIGO_SCENARIO_COST_DISTANCE && p->assignment_cost != AMIGO_SCENARIO_COST_HOP)
+        return bad(e, "params", "assignment_cost", "must be distance or hop");
     const amigo_scenario_dispersions *d = &sc->disp;
     if (!(isfinite(d->attitude_rad) && d->attitude_rad >= 0)) return bad(e, "dispersions", "attitude_rad", "must be >= 0");
     if (!(d->inertia_frac >= 0 && d->inertia_frac <= 0.9)) return bad(e, "dispersions", "inertia_frac", "must be in [0, 0.9]");
@@ -222,6 +245,21 @@ static amigo_status get_string(ctx *c, const yaml_node_t *n, const char *key, ch
     if (strlen(s) >= cap) return perr(c, n, AMIGO_ERR_PARSE, key, "string too long");
     memcpy(out, s, strlen(s) + 1);
     return AMIGO_OK;
+}
+
+/* one of the words of a K_ENUM key (ENUM_KEYS), stored as its index */
+static amigo_status get_enum(ctx *c, const yaml_node_t *n, const char *key, const char *name, int *out)
+{
+    const char *s = scalar(n);
+    for (size_t i = 0; i < sizeof ENUM_KEYS / sizeof ENUM_KEYS[0]; ++i) {
+        if (strcmp(ENUM_KEYS[i].key, name) != 0) continue;
+        for (int k = 0; s && ENUM_KEYS[i].words[k]; ++k)
+            if (!strcmp(s, ENUM_KEYS[i].words[k])) { *out = k; return AMIGO_OK; }
+        char msg[160];
+        snprintf(msg, sizeof msg, "%s, got '%.60s'", ENUM_KEYS[i].expected, s ? s : "(not a scalar)");
+        return perr(c, n, AMIGO_ERR_PARSE, key, msg);
+    }
+    return perr(c, n, AMIGO_ERR_PARSE, key, "internal: no word list");
 }
 
 static amigo_status get_vec3(ctx *c, const yaml_node_t *n, const char *key, double out[3])
@@ -309,6 +347,10 @@ static amigo_status apply_table(ctx *c, const yaml_node_t *map, const char *sect
             st = get_double(c, v, full, (double *)(void *)dst);
         } else if (tab[i].type == K_INT) {
             st = get_int(c, v, full, (int *)(void *)dst);
+        } else if (tab[i].type == K_ENUM) {
+            int word = 0;
+            st = get_enum(c, v, full, ks, &word);
+            if (st >= 0) memcpy(dst, &word, sizeof word); /* int-sized: _Static_assert above */
         } else {
             char rel[AMIGO_SCENARIO_PATH_LEN];
             st = get_string(c, v, full, rel, sizeof rel);

@@ -31,6 +31,13 @@
 static amigo_scenario SC;
 static char g_dir[256];
 
+/* a nominal run of the scenario with the default robot model */
+#define NAV_CREATE(w, sc, m, eb)                                                                                      \
+    do {                                                                                                              \
+        amigo_robot_params rp_ = amigo_robot_params_default();                                                        \
+        ck_assert_msg(amigo_mission_create((w), (sc), &rp_, 0, 0, (m), (eb)) == AMIGO_OK, "%s", (eb)->msg);            \
+    } while (0)
+
 static const char *write_file(const char *name, const char *text)
 {
     static char path[512];
@@ -320,6 +327,121 @@ START_TEST(end_to_end_one_robot_reaches_its_site)
 }
 END_TEST
 
+/* ---------------------------------------------------------------- navigation (issue 8 item 1) */
+
+/* amigo1 of the default swarm, first site only: on +x of Itokawa, so the mothership (station over +x of
+ * asteroid_inertial) sees it at t = 0 and the first hop can be planned from the track */
+#define NAV_HOP                                                                                                       \
+    BODY_FULL "robots:\n  - name: amigo1\n    start_m: [62.38, 17.89, 112.40]\n    sites_m: [[54.35, 19.78, 113.51]]\n" \
+              "params:\n  gains_file: config/asmc.yaml\n  dwell_s: 60\n  t_max_s: 8000\n  navigation: %s\n"
+
+static void nav_run(const char *nav, amigo_mission_robot_stats *st, amigo_mission_nav_info *ni)
+{
+    char text[2048];
+    snprintf(text, sizeof text, NAV_HOP, nav);
+    const char *p = write_file("nav.yaml", text);
+    amigo_errbuf eb;
+    eb.msg[0] = '\0';
+    ck_assert_msg(amigo_scenario_load(p, NULL, &SC, &eb) == AMIGO_OK, "%s", eb.msg);
+    amigo_mission_world *w = NULL;
+    ck_assert_msg(amigo_mission_world_create(&SC, &w, &eb) == AMIGO_OK, "%s", eb.msg);
+    amigo_mission *m = NULL;
+    NAV_CREATE(w, &SC, &m, &eb);
+    amigo_mission_nav_info n0;
+    ck_assert_int_eq(amigo_mission_robot_nav_get(m, 0, &n0), AMIGO_OK);
+    ck_assert_int_eq(n0.source, AMIGO_MISSION_NAV_NONE);
+    ck_assert_int_eq(amigo_mission_run(m), AMIGO_INFO_EVENT);
+    ck_assert_int_eq(amigo_mission_robot_stats_get(m, 0, st), AMIGO_OK);
+    ck_assert_int_eq(amigo_mission_robot_nav_get(m, 0, ni), AMIGO_OK);
+    ck_assert_int_eq(amigo_mission_robot_nav_get(NULL, 0, ni), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_mission_robot_nav_get(m, 0, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_mission_robot_nav_get(m, 1, ni), AMIGO_ERR_RANGE);
+    amigo_mission_destroy(m);
+    amigo_mission_world_destroy(w);
+}
+
+START_TEST(navigation_tracking_vs_truth)
+{
+    amigo_mission_robot_stats st_t, st_k;
+    amigo_mission_nav_info nt, nk;
+    /* truth: the planned launch point IS the true one, bit for bit */
+    nav_run("truth", &st_t, &nt);
+    ck_assert_int_eq(nt.source, AMIGO_MISSION_NAV_TRUTH);
+    ck_assert_uint_ge(nt.n_truth, 1);
+    ck_assert_uint_eq(nt.n_tracking + nt.n_fallback + nt.n_dead_reckoning, 0);
+    ck_assert_int_eq(memcmp(nt.planned_launch_A_m, nt.true_launch_A_m, sizeof nt.true_launch_A_m), 0);
+    ck_assert_msg(st_t.sites_reached == 1 && st_t.done, "truth: sites %zu done %d", st_t.sites_reached, st_t.done);
+    /* tracking: every plan from a fresh track, the site still reached */
+    nav_run("tracking", &st_k, &nk);
+    ck_assert_msg(st_k.sites_reached == 1 && st_k.done && !st_k.failed, "tracking: sites %zu hops %zu done %d",
+                  st_k.sites_reached, st_k.hops, st_k.done);
+    ck_assert_int_eq(nk.source, AMIGO_MISSION_NAV_TRACKING);
+    ck_assert_uint_ge(nk.n_tracking, 1);
+    ck_assert_uint_eq(nk.n_truth + nk.n_fallback, 0);
+    ck_assert(isfinite(nk.sigma_m) && nk.sigma_m > 0);
+    double d[3];
+    amigo_v3_sub(d, nk.planned_launch_A_m, nk.true_launch_A_m);
+    double e = amigo_v3_norm(d);
+    /* the estimate agrees with its covariance: |error| <= 4 sigma_3D (3-dof chi-square, P(> 16) = 0.1 %) */
+    ck_assert_msg(nk.estimate_error_m <= 4.0 * nk.sigma_m, "estimate error %.3f m, sigma %.3f m", nk.estimate_error_m,
+                  nk.sigma_m);
+    /* the planned launch point is the estimate's projection: it differs from the truth (a noisy estimate is
+     * never exact) by the estimate's error at most, + 5 cm for the projection across facet edges of the
+     * Gaskell mesh (the projection is 1-Lipschitz on a plane) */
+    ck_assert_msg(e > 1e-6 && e <= nk.estimate_error_m + 0.05, "launch point %.4f m from truth, estimate error %.4f m", e,
+                  nk.estimate_error_m);
+    /* the flown path changed: the navigation error enters the landing error */
+    ck_assert_uint_ge(st_k.n_landing, 1);
+    ck_assert(st_k.landing_errors_m[0] != st_t.landing_errors_m[0]);
+    ck_assert(st_k.landing_errors_m[st_k.n_landing - 1] <= SC.params.site_tolerance_m);
+}
+END_TEST
+
+/* site pool by the planner's hop delta-v (params.assignment_cost = hop): two robots, two pool sites
+ * listed in the "wrong" order (the first is amigo3's, 10 m from it, 130 m from amigo1); the optimal
+ * assignment gives each robot its near site (the far pairs are > max_hop_m and cost several hops) */
+#define POOL_HOP                                                                                                      \
+    BODY_FULL "robots:\n  - name: amigo1\n    start_m: [62.38, 17.89, 112.40]\n"                                    \
+              "  - name: amigo3\n    start_m: [-75.13, 27.35, 110.05]\n"                                              \
+              "site_pool_m: [[-70.04, 20.08, 112.20], [54.35, 19.78, 113.51]]\n"                                       \
+              "params:\n  gains_file: config/asmc.yaml\n  assignment_cost: %s\n"
+
+START_TEST(site_pool_by_hop_cost)
+{
+    const char *costs[2] = { "distance", "hop" };
+    for (int c = 0; c < 2; ++c) {
+        char text[2048];
+        snprintf(text, sizeof text, POOL_HOP, costs[c]);
+        const char *p = write_file("pool.yaml", text);
+        amigo_errbuf eb;
+        eb.msg[0] = '\0';
+        ck_assert_msg(amigo_scenario_load(p, NULL, &SC, &eb) == AMIGO_OK, "%s", eb.msg);
+        ck_assert_int_eq(SC.params.assignment_cost, c == 0 ? AMIGO_SCENARIO_COST_DISTANCE : AMIGO_SCENARIO_COST_HOP);
+        amigo_mission_world *w = NULL;
+        ck_assert_msg(amigo_mission_world_create(&SC, &w, &eb) == AMIGO_OK, "%s", eb.msg);
+        amigo_mission *m = NULL;
+        NAV_CREATE(w, &SC, &m, &eb);
+        const double near[2][3] = { { 54.35, 19.78, 113.51 }, { -70.04, 20.08, 112.20 } };
+        for (size_t i = 0; i < 2; ++i) {
+            size_t ns = 0;
+            double sites[AMIGO_SCENARIO_MAX_SITES + AMIGO_SCENARIO_MAX_POOL][3];
+            ck_assert_int_eq(amigo_mission_robot_route(m, i, &ns, sites), AMIGO_OK);
+            ck_assert_msg(ns == 1, "%s: robot %zu has %zu sites", costs[c], i, ns);
+            double d[3];
+            amigo_v3_sub(d, sites[0], near[i]);
+            /* the route holds the site projected onto the surface: within site_surface_tol_m of the input */
+            ck_assert_msg(amigo_v3_norm(d) <= SC.params.site_surface_tol_m, "%s: robot %zu got a site %.1f m from its near one",
+                          costs[c], i, amigo_v3_norm(d));
+            amigo_mission_robot_stats st;
+            ck_assert_int_eq(amigo_mission_robot_stats_get(m, i, &st), AMIGO_OK);
+            ck_assert_uint_eq(st.sites_planned, 1);
+        }
+        amigo_mission_destroy(m);
+        amigo_mission_world_destroy(w);
+    }
+}
+END_TEST
+
 START_TEST(null_arguments)
 {
     amigo_errbuf eb;
@@ -357,6 +479,8 @@ int main(void)
     tcase_add_test(tc, burn_retarget_vs_independent_propagation);
     tcase_add_test(tc, determinism_same_seed_same_bits);
     tcase_add_test(tc, end_to_end_one_robot_reaches_its_site);
+    tcase_add_test(tc, navigation_tracking_vs_truth);
+    tcase_add_test(tc, site_pool_by_hop_cost);
     tcase_add_test(tc, null_arguments);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);

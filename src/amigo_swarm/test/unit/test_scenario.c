@@ -183,6 +183,45 @@ START_TEST(out_of_range)
 }
 END_TEST
 
+START_TEST(navigation_and_assignment_cost_keys)
+{
+    /* defaults: truth navigation, distance cost */
+    const char *p = write_file("nav.yaml", BODY ROBOT);
+    amigo_errbuf eb;
+    eb.msg[0] = '\0';
+    ck_assert_msg(amigo_scenario_load(p, g_dir, &SC, &eb) == AMIGO_OK, "%s", eb.msg);
+    ck_assert_int_eq(SC.params.navigation, AMIGO_SCENARIO_NAV_TRUTH);
+    ck_assert_int_eq(SC.params.assignment_cost, AMIGO_SCENARIO_COST_DISTANCE);
+    ck_assert_int_eq(amigo_scenario_params_default().navigation, AMIGO_SCENARIO_NAV_TRUTH);
+    /* the words read back */
+    p = write_file("nav.yaml", BODY ROBOT "params:\n  navigation: tracking\n  assignment_cost: hop\n");
+    ck_assert_msg(amigo_scenario_load(p, g_dir, &SC, &eb) == AMIGO_OK, "%s", eb.msg);
+    ck_assert_int_eq(SC.params.navigation, AMIGO_SCENARIO_NAV_TRACKING);
+    ck_assert_int_eq(SC.params.assignment_cost, AMIGO_SCENARIO_COST_HOP);
+    p = write_file("nav.yaml", BODY ROBOT "params:\n  navigation: truth\n  assignment_cost: distance\n");
+    ck_assert_msg(amigo_scenario_load(p, g_dir, &SC, &eb) == AMIGO_OK, "%s", eb.msg);
+    ck_assert_int_eq(SC.params.navigation, AMIGO_SCENARIO_NAV_TRUTH);
+    ck_assert_int_eq(SC.params.assignment_cost, AMIGO_SCENARIO_COST_DISTANCE);
+    /* bad words: file, line, key, the accepted words */
+    expect_fail(BODY ROBOT "params:\n  navigation: gps\n", AMIGO_ERR_PARSE, ":12: params.navigation",
+                "truth or tracking", "'gps'");
+    expect_fail(BODY ROBOT "params:\n  navigation: [truth]\n", AMIGO_ERR_PARSE, ":12: params.navigation",
+                "truth or tracking", NULL);
+    expect_fail(BODY ROBOT "params:\n  navigation:\n", AMIGO_ERR_PARSE, ":12: params.navigation", NULL, NULL);
+    expect_fail(BODY ROBOT "params:\n  dwell_s: 10\n  assignment_cost: propellant\n", AMIGO_ERR_PARSE,
+                ":13: params.assignment_cost", "distance or hop", NULL);
+    /* validate() rejects out-of-range values set in code */
+    amigo_scenario_default(&SC);
+    SC.params.navigation = (amigo_scenario_navigation)2;
+    ck_assert_int_eq(amigo_scenario_validate(&SC, &eb), AMIGO_ERR_PARAM);
+    ck_assert_ptr_nonnull(strstr(eb.msg, "navigation"));
+    amigo_scenario_default(&SC);
+    SC.params.assignment_cost = (amigo_scenario_assignment_cost)-1;
+    ck_assert_int_eq(amigo_scenario_validate(&SC, &eb), AMIGO_ERR_PARAM);
+    ck_assert_ptr_nonnull(strstr(eb.msg, "assignment_cost"));
+}
+END_TEST
+
 START_TEST(missing_shape_file)
 {
     expect_fail("body:\n  name: cube\n  shape: nowhere.obj\n  gm_m3s2: 1\n  period_s: 1\n" ROBOT, AMIGO_ERR_IO,
@@ -294,6 +333,7 @@ int main(void)
     tcase_add_test(tc, wrong_type_number);
     tcase_add_test(tc, wrong_type_vector);
     tcase_add_test(tc, out_of_range);
+    tcase_add_test(tc, navigation_and_assignment_cost_keys);
     tcase_add_test(tc, missing_shape_file);
     tcase_add_test(tc, yaml_syntax_error);
     tcase_add_test(tc, sites_rules);
