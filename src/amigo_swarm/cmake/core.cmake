@@ -30,7 +30,10 @@ amigo_add_tools(amigo_swarm amigo_swarm_core "${AMIGO_SWARM_DIR}/src/tools")
 # amigo_sim and amigo_bench_mission read the robot's mass properties and geometry from urdf/amigo.urdf
 # through amigo_urdf (urdfdom adapter of amigo_dynamics, kept outside the C cores; issue 2 item 5), as
 # amigo_attitude does in amigo_gnc's core.cmake (which includes urdf.cmake).
-get_filename_component(_amigo_swarm_repo "${AMIGO_SWARM_DIR}/../.." REALPATH)
+# resolve the package directory first: in catkin_ws/src it is a symlink, and REALPATH of ".../amigo_swarm/../.."
+# collapses the ".." before following the link (it named catkin_ws/, not the repository)
+get_filename_component(_amigo_swarm_dir_real "${AMIGO_SWARM_DIR}" REALPATH)
+get_filename_component(_amigo_swarm_repo "${_amigo_swarm_dir_real}/../.." ABSOLUTE)
 foreach(_t amigo_sim amigo_bench_mission)
   if(TARGET ${_t})
     target_link_libraries(${_t} PRIVATE amigo_urdf)
