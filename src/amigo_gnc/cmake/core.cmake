@@ -34,7 +34,10 @@ set_tests_properties(amigo_gnc_hop_cli_check PROPERTIES LABELS core TIMEOUT 300)
 # amigo_attitude reads the robot's inertia and nozzle arms, amigo_hop its default mass, from
 # urdf/amigo.urdf through amigo_urdf (urdfdom adapter of amigo_dynamics, kept outside the C cores).
 include("${AMIGO_GNC_DIR}/../amigo_dynamics/cmake/urdf.cmake")
-get_filename_component(_amigo_gnc_repo "${AMIGO_GNC_DIR}/../.." REALPATH)
+# resolve the package directory first: in catkin_ws/src it is a symlink, and REALPATH of ".../amigo_gnc/../.."
+# collapses the ".." before following the link (it named catkin_ws/, not the repository)
+get_filename_component(_amigo_gnc_dir_real "${AMIGO_GNC_DIR}" REALPATH)
+get_filename_component(_amigo_gnc_repo "${_amigo_gnc_dir_real}/../.." ABSOLUTE)
 foreach(_t amigo_attitude amigo_hop)
   target_link_libraries(${_t} PRIVATE amigo_urdf)
   target_compile_definitions(${_t} PRIVATE AMIGO_URDF_FILE="${_amigo_gnc_repo}/urdf/amigo.urdf")
