@@ -5,9 +5,10 @@ Usage: tools/report.py RUN_DIR [--bag FILE.bag] [--out DIR]
 
 RUN_DIR holds what `amigo_sim` (the batch runner) writes: summary.json, routes.json, <robot>.csv time
 histories (t_s, x_m, ..., qe_x..qe_w = attitude relative to the current target frame, mode, hop,
-contact), events.log, and for a Monte Carlo campaign montecarlo.json and runs.csv. With --bag (or a
-*.bag in RUN_DIR) the robot tracks come from the bag's nav_msgs/Odometry topics instead (rosbag's
-Python API, Debian python3-rosbag).
+contact), events.log, and for a Monte Carlo campaign montecarlo.json and runs.csv. The CSVs are
+preferred when present (their mode / hop columns give the per-hop attitude plots); only without them
+(a graph run) the robot tracks come from the bag's nav_msgs/Odometry topics (--bag, or a *.bag in
+RUN_DIR; rosbag's Python API, Debian python3-rosbag; /amigo_<i>/odom -> the i-th robot of routes.json).
 
 Plots: trajectories over the asteroid (mesh projected on its x-y plane, and a zoom on each robot's
 area in its local east/north plane), each hop's attitude error quaternion and angular velocity (like
@@ -311,16 +312,21 @@ def main():
     routes_doc = json.load(open(os.path.join(rd, "routes.json"))) if os.path.exists(os.path.join(rd, "routes.json")) else None
     routes = routes_doc["robots"] if routes_doc else []
     tracks = {}
+    # the CSVs (batch runner) are richer than a bag (mode / hop / attitude-error columns for the per-hop
+    # plots): prefer them; the bag only when RUN_DIR has none (a graph run)
+    for r in summary.get("robots", []):
+        p = os.path.join(rd, r["name"] + ".csv")
+        if os.path.exists(p):
+            tracks[r["name"]] = load_csv(p)
     bag = a.bag or next(iter(sorted(glob.glob(os.path.join(rd, "*.bag")))), None)
-    if bag:
+    if bag and not tracks:
+        # the graph names robot i amigo_<i+1>; routes.json / summary.json keep the scenario's names
+        names = [r["name"] for r in routes] or [r["name"] for r in summary.get("robots", [])]
         for topic, d in read_bag(bag).items():
-            name = topic.strip("/").split("/")[0]
-            tracks[name] = d
-    else:
-        for r in summary.get("robots", []):
-            p = os.path.join(rd, r["name"] + ".csv")
-            if os.path.exists(p):
-                tracks[r["name"]] = load_csv(p)
+            ns = topic.strip("/").split("/")[0]
+            m = ns.rsplit("_", 1)
+            k = int(m[1]) - 1 if len(m) == 2 and m[1].isdigit() else -1
+            tracks[names[k] if 0 <= k < len(names) else ns] = d
     figs = []
     if routes_doc and os.path.exists(routes_doc["shape"]):
         verts, faces = load_obj(routes_doc["shape"], routes_doc.get("units", "km"))
