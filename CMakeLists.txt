@@ -11,3 +11,11 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(${_t})
   endforeach()
 endif()
+
+# Script test: batch run -> tools/run2bag.py -> rosbag python API (test/bag_roundtrip.sh), under catkin's
+# environment (rosbag, the generated amigo_msgs module); amigo_sim from this workspace's build.
+if(CATKIN_ENABLE_TESTING)
+  add_test(NAME amigo_bag_roundtrip
+           COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/bag_roundtrip.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(amigo_bag_roundtrip PROPERTIES TIMEOUT 120)
+endif()
