@@ -23,14 +23,18 @@
  *   SETTLE   --at rest for settle_hold_s, tilt >  tilt_max_rad-->  UPRIGHT (attempts++)
  *   UPRIGHT  --tilt <= tilt_ok_rad and at rest-->           SETTLE
  *   UPRIGHT  --upright_timeout_s-->                         UPRIGHT again (attempts++) while attempts <
- *                                                           upright_max_attempts, else FAULT
+ *                                                           upright_max_attempts, else FAULT; the attempt's
+ *                                                           clock runs from the entry or from the last step
+ *                                                           out of contact, whichever is later (a pop-up
+ *                                                           still airborne never times out)
  *   SCIENCE  --science_dwell_s-->                           IDLE     (hops_done++)
  *   any active state --propellant_kg < propellant_reserve_kg before a burn (PLAN/ORIENT)--> FAULT
  *   FAULT, DONE: terminal until amigo_seq_reset().
  *
  * Outputs per state (what the shim or the batch runner drives): the actuator mode (off / attitude
  * hold / hop burn / up-righting) and the attitude target (none / launch attitude / landing-site frame).
- * Time: every timer is measured from the state's entry time on the input clock t_s.
+ * Time: every timer is measured from the state's entry time on the input clock t_s (UPRIGHT's from the
+ * later of the entry and the last step out of contact).
  */
 #ifndef AMIGO_GNC_SEQUENCER_H
 #define AMIGO_GNC_SEQUENCER_H
@@ -144,7 +148,8 @@ typedef struct amigo_seq_event {
 typedef struct amigo_seq_state {
     amigo_seq_state_id id;        /**< current state */
     double t_entry_s;             /**< [s] entry time of the current state */
-    double t_cond_s;              /**< [s] since when the current hold condition has been true (NAN: not) */
+    double t_cond_s;              /**< [s] since when the current hold condition has been true (NAN: not);
+                                       in UPRIGHT: the last step out of contact (NAN: none since the entry) */
     int started;                  /**< [-] first step seen (t_entry set) */
     double t_last_s;              /**< [s] time of the last step */
     int bounces;                  /**< [-] bounces of the current landing */

@@ -172,8 +172,11 @@ amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const
         }
         break;
     case AMIGO_SEQ_UPRIGHT:
+        /* the attempt's clock runs from the entry or from the last step seen out of contact, whichever is
+           later (t_cond_s: last airborne step, NAN: none): a pop-up's flight never times the attempt out */
+        if (!in->in_contact) n.t_cond_s = t;
         if (in->tilt_rad <= p->tilt_ok_rad && at_rest) { to = AMIGO_SEQ_SETTLE; why = AMIGO_SEQ_R_UPRIGHT_DONE; }
-        else if (age > p->upright_timeout_s) {
+        else if (t - (isnan(n.t_cond_s) ? n.t_entry_s : n.t_cond_s) > p->upright_timeout_s) {
             if (n.upright_attempts >= p->upright_max_attempts) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_UPRIGHT_FAILED; }
             else { to = AMIGO_SEQ_UPRIGHT; why = AMIGO_SEQ_R_UPRIGHT_RETRY; n.upright_attempts++; }
         }

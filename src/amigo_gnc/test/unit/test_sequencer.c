@@ -329,6 +329,48 @@ END_TEST
 
 /* Lift-off (liftoff_burn_s > 0): ORIENT in contact and not oriented -> HOP_BURN for liftoff_burn_s,
    no orient hold while lifting, re-armed on the next contact; UPRIGHT in contact and tilted -> lift-off. */
+/* UPRIGHT's attempt clock runs from the later of the entry and the last step out of contact: a pop-up
+ * still airborne after upright_timeout_s does not time out; the attempt times out upright_timeout_s
+ * after the robot is back in contact (checked one step before and at the threshold, "> timeout"). */
+START_TEST(upright_clock_from_contact)
+{
+    amigo_seq_params p = amigo_seq_params_default();
+    amigo_seq_state s;
+    ck_assert_int_eq(amigo_seq_init(&p, &s), AMIGO_OK);
+    rec r = {.n = 0};
+    amigo_seq_input in = base_input(0.0);
+    s.id = AMIGO_SEQ_SETTLE; /* tipped at rest at a site */
+    s.started = 1;
+    in.in_contact = 1; in.speed_mps = 0.0; in.rate_radps = 0.0; in.tilt_rad = 1.5;
+    in.t_s = p.settle_hold_s;
+    amigo_seq_output o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_UPRIGHT);
+    ck_assert_int_eq(s.upright_attempts, 1);
+    const double t0 = in.t_s;
+    in.in_contact = 0; in.speed_mps = 0.02; in.tilt_rad = 0.05;  /* popped up, upright in flight */
+    for (double t = t0 + 1.0; t <= t0 + 3.0 * p.upright_timeout_s; t += 1.0) {
+        in.t_s = t;
+        o = step(&p, &s, &in, &r);
+        ck_assert_int_eq(o.state, AMIGO_SEQ_UPRIGHT);
+    }
+    ck_assert_int_eq(s.upright_attempts, 1);              /* airborne: no retry */
+    const double t_air = in.t_s;
+    in.in_contact = 1; in.tilt_rad = 1.0; in.speed_mps = 0.01; /* down tipped, still moving */
+    in.t_s = t_air + p.upright_timeout_s; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.transitioned, 0);
+    in.t_s = t_air + p.upright_timeout_s + 0.5; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.transitioned, 1);
+    expect(&r, 1, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_R_UPRIGHT_RETRY);
+    ck_assert_int_eq(s.upright_attempts, 2);
+    /* second attempt: airborne again, then down upright at rest: done */
+    in.in_contact = 0; in.t_s += 2.0 * p.upright_timeout_s; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.state, AMIGO_SEQ_UPRIGHT);
+    in.in_contact = 1; in.tilt_rad = 0.05; in.speed_mps = 0.0; in.t_s += 1.0; o = step(&p, &s, &in, &r);
+    expect(&r, 2, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_SETTLE, AMIGO_SEQ_R_UPRIGHT_DONE);
+    ck_assert_int_eq(r.n, 3);
+}
+END_TEST
+
 START_TEST(liftoff_in_orient_and_upright)
 {
     amigo_seq_params p = amigo_seq_params_default();
@@ -515,6 +557,7 @@ int main(void)
     tcase_add_test(tc, failures_timeouts_and_retries);
     tcase_add_test(tc, names_params_and_negative_statuses);
     tcase_add_test(tc, liftoff_in_orient_and_upright);
+    tcase_add_test(tc, upright_clock_from_contact);
     tcase_add_test(tc, attitude_helpers);
     tcase_add_test(tc, quiet_after_touchdown);
     suite_add_tcase(su, tc);

@@ -881,6 +881,26 @@ static int brake_now(const amigo_mission *m, mrobot *r)
     return h <= d_brake + 0.05 + fabs(r->v_n) * m->sc.params.dt_s;
 }
 
+/* Up-righting pop-up (mode 0): at the end of its lift-off, the stage-0 braking attitude of the fall, fixed
+ * for the flight (as a hop's landing attitude is fixed at its burn): the local vertical tilted by 25 deg
+ * (the hop's stage-0 limit) against the horizontal velocity the tipped lift-off left; upright when that
+ * is below 1 mm/s. */
+static void up_brake_target(const amigo_mission *m, mrobot *r)
+{
+    amigo_surface_point sp;
+    double q_loc[4], up[3], d[3], h[3];
+    if (amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) < 0) return;
+    memcpy(r->q_site, q_loc, sizeof q_loc);
+    if (local_up(m, r, up, NULL) != 0) return;
+    const double *v = r->y + AMIGO_ROBOT_Y_V;
+    amigo_v3_axpy(h, v, -amigo_v3_dot(v, up), up);
+    if (!(amigo_v3_normalize(h) > 1e-3)) amigo_v3_set(h, 0, 0, 0);
+    const double a = 25.0 * AMIGO_PI / 180.0;
+    for (int k = 0; k < 3; ++k) d[k] = cos(a) * up[k] - sin(a) * h[k];
+    amigo_v3_normalize(d);
+    launch_attitude(q_loc, sp.n_A, d, r->q_site);
+}
+
 /* the landing is final: landing error, site bookkeeping */
 static void on_landed(amigo_mission *m, mrobot *r)
 {
@@ -978,9 +998,10 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
             r->touched = 0;
             r->st.uprighting_events++;
             if (!(r->liftoff_dur > 0)) r->liftoff_dur = 60.0;
-            r->liftoff_active = 1;
+            r->liftoff_active = r->in_contact; /* a retry while still airborne fires no new lift-off */
             r->liftoff_t0 = t;
-            r->liftoffs = 0;
+            r->liftoffs = r->in_contact ? 0 : 1;
+            r->land_stage = 0; r->braking = 0; r->brake_events = 0; r->trims = 0;
             amigo_asmc_reset(&r->cp, &r->cs);
             break;
         case AMIGO_SEQ_SCIENCE: on_landed(m, r); break;
@@ -1038,17 +1059,31 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
                 r->liftoffs < 4 && (r->so.state == AMIGO_SEQ_ORIENT || r->tilt > r->sqp.tilt_ok_rad)) {
                 r->liftoff_active = 1;
                 r->liftoff_t0 = t;
-                emit(m, r->index, "down again before the launch turn: lift-off %d", r->liftoffs + 1);
+                r->touched = 0; r->land_stage = 0; r->braking = 0; r->brake_events = 0; r->trims = 0;
+                emit(m, r->index, "down again before the %s: lift-off %d",
+                     r->so.state == AMIGO_SEQ_ORIENT ? "launch turn" : "up-righting", r->liftoffs + 1);
             }
             if (r->liftoff_active && t - r->liftoff_t0 >= r->liftoff_dur - 1e-9) {
                 r->liftoff_active = 0;
                 r->liftoff_end_t = t;
                 r->liftoffs++;
+                if (r->so.state == AMIGO_SEQ_UPRIGHT) up_brake_target(m, r);
             }
             if (r->liftoff_active) { cmd.mode = AMIGO_ACTUATORS_MODE_HOP_BURN; break; }
             if (r->so.state == AMIGO_SEQ_ORIENT && !r->in_contact && m->t - r->t_replan >= 30.0) replan_orient(m, r);
         }
-        if (r->so.state == AMIGO_SEQ_COAST && !r->touched && r->leg_valid && brake_now(m, r)) {
+        /* up-righting pop-up (mode 0) after its lift-off: the tipped lift-off leaves a horizontal velocity
+         * (a_T t_l sin(tilt)), and a robot falling back with it tips again. Its descent is the hop's landing
+         * (below, brake_now): stage 0 brakes the velocity once the robot falls, with the attitude fixed at
+         * the lift-off's end (up_brake_target: 25 deg against the horizontal velocity; a target chased
+         * step by step keeps the chip firing, and its +z thrust, close to the weight, holds the robot up),
+         * then stage 1, the vertical descent along the local vertical to touchdown at ~1 mm/s. Once down
+         * the chip stays quiet (touched), as after a hop's touchdown; the sequencer's attempt clock runs
+         * from that contact (sequencer.h). */
+        const int up_fall = r->so.state == AMIGO_SEQ_UPRIGHT && P->upright_mode == 0 && !r->liftoff_active && r->liftoffs > 0;
+        if (up_fall && r->in_contact) r->touched = 1;
+        const int landing = (r->so.state == AMIGO_SEQ_COAST && r->leg_valid) || up_fall;
+        if (landing && !r->touched && brake_now(m, r)) {
             cmd.mode = AMIGO_ACTUATORS_MODE_HOP_BURN;
             if (!r->braking && r->brake_events < 2 * (r->land_stage + 1))
                 emit(m, r->index, "braking stage %d from %.2f m altitude, descending at %.4f m/s, speed %.4f m/s", r->land_stage,
@@ -1057,7 +1092,7 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
             r->braking = 1;
             break;
         }
-        if (r->braking && r->so.state == AMIGO_SEQ_COAST) {
+        if (r->braking && (r->so.state == AMIGO_SEQ_COAST || up_fall)) {
             r->braking = 0;
             amigo_surface_point sp;
             double q_loc[4];
@@ -1075,7 +1110,7 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
                 emit(m, r->index, "hover at %.2f m, speed %.4f m/s: turning upright for the final descent", r->altitude_m, r->speed);
             }
         }
-        if (r->so.state == AMIGO_SEQ_COAST && !r->touched && r->land_stage == 1) {
+        if (landing && !r->touched && r->land_stage == 1) {
             amigo_surface_point sp;
             double q_loc[4];
             double up[3];
@@ -1088,7 +1123,7 @@ static amigo_status robot_step(amigo_mission *m, mrobot *r)
         want_att = 1;
         if (r->so.target == AMIGO_SEQ_TGT_LAUNCH) q_tgt = r->q_launch;
         else q_tgt = r->q_site;
-        if (r->so.state == AMIGO_SEQ_UPRIGHT) {
+        if (r->so.state == AMIGO_SEQ_UPRIGHT && !(up_fall && !r->touched)) {
             amigo_surface_point sp;
             double q_loc[4];
             if (amigo_surface_frame(m->w->bvh, r->y + AMIGO_ROBOT_Y_R, q_loc, &sp) >= 0) memcpy(r->q_site, q_loc, sizeof q_loc);
