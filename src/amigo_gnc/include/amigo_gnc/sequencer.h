@@ -26,7 +26,8 @@
  *                                                           upright_max_attempts, else FAULT; the attempt's
  *                                                           clock runs from the entry or from the last step
  *                                                           out of contact, whichever is later (a pop-up
- *                                                           still airborne never times out)
+ *                                                           still airborne never times out), or
+ *                                                           after upright_airborne_max_s out of contact
  *   SCIENCE  --science_dwell_s-->                           IDLE     (hops_done++)
  *   any active state --propellant_kg < propellant_reserve_kg before a burn (PLAN/ORIENT)--> FAULT
  *   FAULT, DONE: terminal until amigo_seq_reset().
@@ -100,7 +101,11 @@ typedef struct amigo_seq_params {
     double settle_hold_s;         /**< [s] rest confirmed after this, >= 0 */
     double tilt_max_rad;          /**< [rad] tilt above which the robot uprights, in (0, pi] */
     double tilt_ok_rad;           /**< [rad] tilt that ends an up-righting, in (0, tilt_max_rad] */
-    double upright_timeout_s;     /**< [s] per attempt, > 0 */
+    double upright_timeout_s;     /**< [s] per attempt, counted from the entry or the last step out of contact,
+                                       whichever is later, > 0 */
+    double upright_airborne_max_s; /**< [s] an attempt also ends when the robot has been out of contact this
+                                       long (a pop-up that does not come back down), > 0. Default 3600 s
+                                       (a pop-up with a braked descent flies ~3000 s on Itokawa) */
     int upright_max_attempts;     /**< [-] >= 1 */
     double science_dwell_s;       /**< [s] >= 0 */
     double propellant_reserve_kg; /**< [kg] below this no new hop starts, >= 0 */
@@ -157,6 +162,7 @@ typedef struct amigo_seq_state {
     long hops_done;               /**< [-] completed hops (science dwell finished) */
     long n_transitions;           /**< [-] transitions so far */
     double t_liftoff_end_s;       /**< [s] end of the running lift-off burn (NAN: none) */
+    double t_contact_s;           /**< [s] last step in contact (UPRIGHT), set at every transition */
     long liftoffs;                /**< [-] lift-off burns started so far */
 } amigo_seq_state;
 

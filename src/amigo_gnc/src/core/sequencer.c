@@ -23,6 +23,7 @@ amigo_seq_params amigo_seq_params_default(void)
     p.tilt_ok_rad = 0.1;
     p.upright_timeout_s = 600.0;
     p.upright_max_attempts = 3;
+    p.upright_airborne_max_s = 3600.0;
     p.science_dwell_s = 600.0;
     p.propellant_reserve_kg = 5e-4;
     p.liftoff_burn_s = 0.0;        /* off: the original machine (the batch runner has its own lift-off) */
@@ -42,6 +43,7 @@ amigo_status amigo_seq_params_validate(const amigo_seq_params *p)
         !pos(p->coast_timeout_s) || !pos(p->rest_speed_mps) || !pos(p->rest_rate_radps) ||
         !nonneg(p->settle_hold_s) || !pos(p->tilt_max_rad) || p->tilt_max_rad > AMIGO_PI ||
         !pos(p->tilt_ok_rad) || p->tilt_ok_rad > p->tilt_max_rad || !pos(p->upright_timeout_s) ||
+        !pos(p->upright_airborne_max_s) ||
         p->upright_max_attempts < 1 || !nonneg(p->science_dwell_s) || !nonneg(p->propellant_reserve_kg) ||
         !nonneg(p->liftoff_burn_s) || (p->quiet_after_touchdown != 0 && p->quiet_after_touchdown != 1) ||
         (p->coast_hold_launch != 0 && p->coast_hold_launch != 1))
@@ -175,8 +177,10 @@ amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const
         /* the attempt's clock runs from the entry or from the last step seen out of contact, whichever is
            later (t_cond_s: last airborne step, NAN: none): a pop-up's flight never times the attempt out */
         if (!in->in_contact) n.t_cond_s = t;
+        else n.t_contact_s = t;
         if (in->tilt_rad <= p->tilt_ok_rad && at_rest) { to = AMIGO_SEQ_SETTLE; why = AMIGO_SEQ_R_UPRIGHT_DONE; }
-        else if (t - (isnan(n.t_cond_s) ? n.t_entry_s : n.t_cond_s) > p->upright_timeout_s) {
+        else if (t - (isnan(n.t_cond_s) ? n.t_entry_s : n.t_cond_s) > p->upright_timeout_s ||
+                 t - n.t_contact_s > p->upright_airborne_max_s) {
             if (n.upright_attempts >= p->upright_max_attempts) { to = AMIGO_SEQ_FAULT; why = AMIGO_SEQ_R_UPRIGHT_FAILED; }
             else { to = AMIGO_SEQ_UPRIGHT; why = AMIGO_SEQ_R_UPRIGHT_RETRY; n.upright_attempts++; }
         }
@@ -202,6 +206,7 @@ amigo_status amigo_seq_step(const amigo_seq_params *p, amigo_seq_state *s, const
         n.t_entry_s = t;
         n.t_cond_s = NAN;
         n.t_liftoff_end_s = NAN;  /* a lift-off belongs to its state */
+        n.t_contact_s = t;
         n.n_transitions++;
     }
     outputs_for(n.id, &o);

@@ -269,7 +269,7 @@ START_TEST(names_params_and_negative_statuses)
     amigo_seq_params p = amigo_seq_params_default();
     ck_assert_int_eq(amigo_seq_params_validate(&p), AMIGO_OK);
     ck_assert_int_eq(amigo_seq_params_validate(NULL), AMIGO_ERR_NULL);
-    for (int c = 0; c < 13; ++c) {
+    for (int c = 0; c < 14; ++c) {
         amigo_seq_params q = amigo_seq_params_default();
         switch (c) {
         case 0: q.plan_timeout_s = 0; break;
@@ -284,6 +284,7 @@ START_TEST(names_params_and_negative_statuses)
         case 9: q.liftoff_burn_s = -1.0; break;
         case 10: q.quiet_after_touchdown = 2; break;
         case 11: q.coast_hold_launch = -1; break;
+        case 12: q.upright_airborne_max_s = 0.0; break;
         default: q.burn_timeout_s = INFINITY; break;
         }
         ck_assert_msg(amigo_seq_params_validate(&q) == AMIGO_ERR_PARAM, "case %d", c);
@@ -348,7 +349,7 @@ START_TEST(upright_clock_from_contact)
     ck_assert_int_eq(s.upright_attempts, 1);
     const double t0 = in.t_s;
     in.in_contact = 0; in.speed_mps = 0.02; in.tilt_rad = 0.05;  /* popped up, upright in flight */
-    for (double t = t0 + 1.0; t <= t0 + 3.0 * p.upright_timeout_s; t += 1.0) {
+    for (double t = t0 + 1.0; t <= t0 + 3.0 * p.upright_timeout_s; t += 1.0) { /* 1800 s < airborne max 3600 s */
         in.t_s = t;
         o = step(&p, &s, &in, &r);
         ck_assert_int_eq(o.state, AMIGO_SEQ_UPRIGHT);
@@ -368,6 +369,20 @@ START_TEST(upright_clock_from_contact)
     in.in_contact = 1; in.tilt_rad = 0.05; in.speed_mps = 0.0; in.t_s += 1.0; o = step(&p, &s, &in, &r);
     expect(&r, 2, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_SETTLE, AMIGO_SEQ_R_UPRIGHT_DONE);
     ck_assert_int_eq(r.n, 3);
+    /* an attempt airborne for good ends upright_airborne_max_s after the last contact */
+    ck_assert_int_eq(amigo_seq_init(&p, &s), AMIGO_OK);
+    r.n = 0;
+    s.id = AMIGO_SEQ_SETTLE;
+    s.started = 1;
+    in.in_contact = 1; in.speed_mps = 0.0; in.tilt_rad = 1.5; in.t_s = p.settle_hold_s;
+    step(&p, &s, &in, &r);                                   /* settle -> upright */
+    const double te = in.t_s;
+    in.in_contact = 0; in.speed_mps = 0.05;
+    in.t_s = te + 1.0; o = step(&p, &s, &in, &r);          /* last contact: te (the entry) */
+    in.t_s = te + p.upright_airborne_max_s; o = step(&p, &s, &in, &r);
+    ck_assert_int_eq(o.transitioned, 0);
+    in.t_s = te + p.upright_airborne_max_s + 0.5; o = step(&p, &s, &in, &r);
+    expect(&r, 1, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_UPRIGHT, AMIGO_SEQ_R_UPRIGHT_RETRY);
 }
 END_TEST
 
