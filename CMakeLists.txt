@@ -19,3 +19,11 @@ if(CATKIN_ENABLE_TESTING)
            COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/bag_roundtrip.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(amigo_bag_roundtrip PROPERTIES TIMEOUT 120)
 endif()
+
+# Script tests of bag playback (test/bag_fixture.sh: a bennu_single_hop batch run -> run2bag.py -> run.bag,
+# a private roscore on a free port): the live listener's report = report.py --from-bag = the batch summary.
+if(CATKIN_ENABLE_TESTING)
+  add_test(NAME amigo_bag_listener
+           COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/bag_listener.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(amigo_bag_listener PROPERTIES TIMEOUT 180)
+endif()

@@ -49,7 +49,9 @@ with rosbag.Bag(os.path.join(d, "run.bag")) as bag:
     tfs = [m for _, m, _ in bag.read_messages(topics=["/tf"])]
     mesh = [m for _, m, _ in bag.read_messages(topics=["/asteroid/mesh"])]
     conns = {}
-    for topic, _, _, h in bag.read_messages(return_connection_header=True):
+    rec_min = None
+    for topic, _, rt, h in bag.read_messages(return_connection_header=True):
+        rec_min = rt if rec_min is None or rt < rec_min else rec_min
         if topic not in conns:
             conns[topic] = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in h.items()}
 
@@ -57,7 +59,10 @@ with rosbag.Bag(os.path.join(d, "run.bag")) as bag:
 st = [m.header.stamp.to_sec() for m, _ in odom]
 check(len(odom) >= 100, "odom count %d >= 100" % len(odom))
 check(all(b > a for a, b in zip(st, st[1:])), "odom stamps strictly increasing")
-check(all(abs(m.header.stamp.to_sec() - t.to_sec()) < 1e-9 for m, t in odom), "odom stamp = bag time (sim time)")
+# record times >= ros::TIME_MIN (1 ns): C++ rosbag play skips earlier index entries, so t = 0 is stored at 1 ns
+check(rec_min is not None and rec_min.secs * 10**9 + rec_min.nsecs >= 1, "every record time >= 1 ns (rosbag play skips 0)")
+check(all(abs(m.header.stamp.to_nsec() - max(t.to_nsec(), 0)) <= (1 if m.header.stamp.to_nsec() == 0 else 0) for m, t in odom),
+      "odom stamp = bag time (sim time; t = 0 recorded at 1 ns)")
 dts = [b - a for a, b in zip(st, st[1:])]
 check(min(dts) >= 0.5 - 1e-6, "odom at most 2 Hz sim (min spacing %.3f s)" % min(dts))
 check(all(m.header.frame_id == "asteroid_fixed" and m.child_frame_id == "amigo_1/base_link" for m, _ in odom),

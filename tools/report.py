@@ -2,6 +2,7 @@
 """AMIGO mission report: turn a run directory into report.md with PNG plots.
 
 Usage: tools/report.py RUN_DIR [--bag FILE.bag] [--out DIR]
+       tools/report.py --from-bag FILE.bag --out DIR [--scenario FILE.yaml]
 
 RUN_DIR holds what `amigo_sim` (the batch runner) writes: summary.json, routes.json, <robot>.csv time
 histories (t_s, x_m, ..., qe_x..qe_w = attitude relative to the current target frame, mode, hop,
@@ -9,6 +10,12 @@ contact), events.log, and for a Monte Carlo campaign montecarlo.json and runs.cs
 preferred when present (their mode / hop columns give the per-hop attitude plots); only without them
 (a graph run) the robot tracks come from the bag's nav_msgs/Odometry topics (--bag, or a *.bag in
 RUN_DIR; rosbag's Python API, Debian python3-rosbag; /amigo_<i>/odom -> the i-th robot of routes.json).
+
+--from-bag: the run directory is first rebuilt from the bag's documented topics alone (/asteroid/mesh,
+/<robot>/odom, robot_status, hop_plan; tools/bag_run.py, the same code tools/bag_listener.py runs on a live
+`rosbag play`) into DIR (summary.json with "source": "rosbag", routes.json, mesh.obj, <robot>.csv), then
+reported as any run directory. --scenario gives the robots' names and sites (else the graph names and the
+planned targets). DIR must not hold another run (a summary.json not written this way is refused).
 
 Plots: trajectories over the asteroid (mesh projected on its x-y plane, and a zoom on each robot's
 area in its local east/north plane), each hop's attitude error quaternion and angular velocity (like
@@ -298,11 +305,31 @@ def plot_mc(runs_csv, path):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("run_dir")
+    ap.add_argument("run_dir", nargs="?")
     ap.add_argument("--bag", help="rosbag file to take the robot tracks from")
     ap.add_argument("--out", help="output directory (default RUN_DIR)")
+    ap.add_argument("--from-bag", metavar="FILE.bag", help="rebuild the run directory (--out DIR) from the bag's topics first")
+    ap.add_argument("--scenario", help="with --from-bag: the scenario YAML (robot names, sites, site tolerance)")
     a = ap.parse_args()
-    rd = a.run_dir
+    if a.from_bag:
+        rd = a.out or a.run_dir
+        if not rd:
+            ap.error("--from-bag needs --out DIR")
+        if not os.path.isfile(a.from_bag):
+            sys.exit("report.py: bag '%s' not found" % a.from_bag)
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import bag_run  # noqa: E402 (tools/bag_run.py)
+        try:
+            bag_run.refuse_foreign_dir(rd)
+            sc = bag_run.load_scenario(a.scenario)
+            bag_run.from_bag(a.from_bag).write(rd, sc, a.scenario)
+        except (OSError, ValueError) as e:
+            sys.exit("report.py: %s" % e)
+        a.bag = None
+    elif not a.run_dir:
+        ap.error("RUN_DIR is required (or --from-bag FILE.bag --out DIR)")
+    else:
+        rd = a.run_dir
     out = a.out or rd
     os.makedirs(out, exist_ok=True)
     sp = os.path.join(rd, "summary.json")
@@ -344,9 +371,13 @@ def main():
 
     L = []
     L.append("# AMIGO mission report: %s\n" % summary.get("scenario", "?"))
-    L.append("Simulated %.0f s (%.2f h) in %.1f s of wall time: %.0fx real time.\n" % (
-        summary["sim_time_s"], summary["sim_time_s"] / 3600.0, summary["wall_time_s"], summary["realtime_factor"]))
-    if routes_doc:
+    if summary.get("source") == "rosbag":
+        L.append("Rebuilt from the recorded ROS topics (tools/bag_run.py): %.0f s (%.2f h) of sim time.\n" % (
+            summary["sim_time_s"], summary["sim_time_s"] / 3600.0))
+    else:
+        L.append("Simulated %.0f s (%.2f h) in %.1f s of wall time: %.0fx real time.\n" % (
+            summary["sim_time_s"], summary["sim_time_s"] / 3600.0, summary["wall_time_s"], summary["realtime_factor"]))
+    if routes_doc and routes_doc.get("source") != "rosbag":
         L.append("Body %s; thrust %.0f uN per nozzle, Isp %.0f s (assumed), lockstep step %.2f s, seed %s; a site is "
                  "reached when the robot rests upright within %.1f m of it.\n" % (
                      routes_doc.get("body", "?"), 1e6 * routes_doc.get("thrust_n", float("nan")),

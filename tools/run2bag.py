@@ -26,9 +26,21 @@ Output topics, types and frames as docs/ros_api.md (the graph names robots amigo
                                                      (latched)
   /amigo_<i>/flown_path    nav_msgs/Path             the CoM track (a pose every 0.25 m moved),
                                                      re-published every 60 s sim when it grew, and at the end
-Odom / TF / clock are downsampled to at most --rate-hz (default 2 Hz sim; every mode change and the last
-row are always kept). Bag time = header stamp = sim time. The batch CSVs carry no plan, so no
-planned_path / hop_plan topics.
+  /amigo_<i>/hop_plan      amigo_msgs/HopPlan        one per `plan: ... leg ... to [x, y, z]` line of
+                                                     events.log (latched): one leg, launch_m = the CoM at
+                                                     the plan time, target_m = the logged aim point (printed
+                                                     to 0.01 m), burn_s = the nominal burn, tof_s = the
+                                                     nominal coast; fields the log does not carry are NaN
+  /amigo_<i>/planned_path  nav_msgs/Path             (latched) the plan's end points only: launch -> aim
+                                                     point (the batch runner logs no predicted arc)
+  /tf_static               tf2_msgs/TFMessage        (latched) every fixed joint of the URDF (--urdf, default
+                                                     urdf/amigo.urdf) under each robot's prefix amigo_<i>/
+  /tf (also)                                         amigo_<i>/base_link -> amigo_<i>/wheel_link: the
+                                                     continuous wheel joint at the angle integrated
+                                                     (trapezoidal) from the CSV's wheel_radps
+With the URDF on /<robot>/robot_description (`rosparam set -t FILE`) rviz draws the robots from the bag
+alone. Odom / TF / clock are downsampled to at most --rate-hz (default 2 Hz sim; every mode change and the
+last row are always kept). Bag time = header stamp = sim time (t = 0 recorded at 1 ns: C++ rosbag skips time 0).
 """
 import argparse
 import csv
@@ -75,6 +87,7 @@ def load_rows(path):
                 continue
             d = {n: float(line[idx[n]]) for n in need if n != "mode"}
             d["mode"] = line[idx["mode"]]
+            d["wheel_radps"] = float(line[idx["wheel_radps"]]) if "wheel_radps" in idx else 0.0
             rows.append(d)
     if not rows:
         die("%s has no rows" % path)
@@ -94,6 +107,48 @@ def load_mesh(path, units):
             elif p[0] == "f":
                 f.append(tuple(int(x.split("/")[0]) - 1 for x in p[1:4]))
     return v, f
+
+
+def rpy_to_q(r, p, y):
+    """URDF rpy (fixed axes x, y, z) -> scalar-last quaternion."""
+    cr, sr, cp, sp, cy, sy = (math.cos(r / 2), math.sin(r / 2), math.cos(p / 2), math.sin(p / 2),
+                              math.cos(y / 2), math.sin(y / 2))
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy)
+
+
+def load_urdf_joints(path):
+    """[(type, parent, child, xyz, q_parent_child, axis)] of every joint of a URDF (stdlib XML)."""
+    import xml.etree.ElementTree as ET
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as e:
+        die("URDF '%s': %s" % (path, e))
+    out = []
+    for j in root.findall("joint"):
+        par, ch = j.find("parent"), j.find("child")
+        if par is None or ch is None:
+            die("URDF '%s': joint %s lacks parent/child" % (path, j.get("name")))
+        o = j.find("origin")
+        xyz = [float(x) for x in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
+        rpy = [float(x) for x in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
+        ax = j.find("axis")
+        axis = [float(x) for x in (ax.get("xyz", "1 0 0") if ax is not None else "1 0 0").split()]
+        out.append((j.get("type"), par.get("link"), ch.get("link"), xyz, rpy_to_q(*rpy), axis))
+    return out
+
+
+def q_mul(a, b):
+    """a * b, scalar-last."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
+PLAN_RX = re.compile(r"^([-+0-9.eE]+) (\S+) plan: (?:site|intermediate) leg [-+0-9.eE]+ m to "
+                     r"\[([-+0-9.eE]+), ([-+0-9.eE]+), ([-+0-9.eE]+)\], lift-off ([-+0-9.eE]+) s .*?"
+                     r"nominal burn ([-+0-9.eE]+) s .*?coast ([-+0-9.eE]+) s")
 
 
 def centroid(v, f):
@@ -130,13 +185,14 @@ def main():
     ap.add_argument("--propellant-kg", type=float, help="propellant load [kg] (default: scenario, else config/actuators.yaml)")
     ap.add_argument("--rate-hz", type=float, default=2.0, help="max odom/TF/clock rate per sim second (default 2)")
     ap.add_argument("--out", help="bag file (default RUN_DIR/run.bag)")
+    ap.add_argument("--urdf", help="robot URDF for /tf_static and the wheel joint (default urdf/amigo.urdf)")
     a = ap.parse_args()
     if not (a.rate_hz > 0.0 and math.isfinite(a.rate_hz)):
         die("--rate-hz must be a positive number")
     try:
         import genpy
         import rosbag
-        from amigo_msgs.msg import RobotStatus
+        from amigo_msgs.msg import HopLeg, HopPlan, RobotStatus
         from geometry_msgs.msg import Point, PoseStamped, TransformStamped
         from nav_msgs.msg import Odometry, Path
         from rosgraph_msgs.msg import Clock
@@ -177,8 +233,9 @@ def main():
             die("%s missing (robot %s of routes.json)" % (p, r["name"]))
         data.append(("amigo_%d" % (i + 1), r["name"], load_rows(p)))
 
-    # finished sites per robot (route index of the current target) from events.log
+    # finished sites per robot (route index of the current target) and the plans, from events.log
     done_at = {r["name"]: [] for r in robots}
+    plans = {r["name"]: [] for r in robots}   # (t, target, lift-off s, burn s, coast s)
     ev = os.path.join(rd, "events.log")
     if os.path.isfile(ev):
         rx = re.compile(r"^([-+0-9.eE]+) (\S+) site \d+ (reached|missed)")
@@ -186,6 +243,15 @@ def main():
             m = rx.match(line)
             if m and m.group(2) in done_at:
                 done_at[m.group(2)].append(float(m.group(1)))
+            m = PLAN_RX.match(line)
+            if m and m.group(2) in plans:
+                g = [float(x) for x in m.group(3, 4, 5, 6, 7, 8)]
+                plans[m.group(2)].append((float(m.group(1)), tuple(g[0:3]), g[3], g[4], g[5]))
+    urdf = a.urdf or os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "urdf", "amigo.urdf")
+    if not os.path.isfile(urdf):
+        die("URDF '%s' not found (--urdf)" % urdf)
+    joints = load_urdf_joints(urdf)
+    wheel = [jt for jt in joints if jt[0] in ("continuous", "revolute")]
 
     shape = routes.get("shape", "")
     if not os.path.isfile(shape):
@@ -197,6 +263,12 @@ def main():
 
     def T(sec):
         return genpy.Time.from_sec(sec)
+
+    def RT(sec):
+        # record (bag) time: C++ rosbag (rosbag play, rqt_bag) skips index entries below ros::TIME_MIN =
+        # 1 ns ("contains invalid time"), so the t = 0 messages (the latched mesh and tf_static, the first
+        # odom / status) are written at 1 ns; header stamps stay the sim time
+        return genpy.Time(0, 1) if sec < 1e-9 else T(sec)
 
     def spin_tf(t):
         h = 0.5 * rate * t
@@ -227,6 +299,16 @@ def main():
                 keep.append(j)
                 last_t = row["t_s"]
         sel.append(keep)
+
+    # entries into UPRIGHT up to each row (the batch runner's uprighting_events)
+    up_count = []
+    for ns, sname, rows in data:
+        c, n_up = [], 0
+        for j, row in enumerate(rows):
+            if j > 0 and row["mode"] == "upright" and rows[j - 1]["mode"] != "upright":
+                n_up += 1
+            c.append(n_up)
+        up_count.append(c)
 
     # timeline: (t, robot index, row index)
     events = []
@@ -266,7 +348,75 @@ def main():
                 pts.append(Point(v[0], v[1], v[2]))
         m.points = pts
         t0 = min(e[0] for e in events)
-        bag.write("/asteroid/mesh", m, T(t0), connection_header=hdr("/asteroid/mesh", m, {"amigo_shape": shape}, latched=True))
+        bag.write("/asteroid/mesh", m, RT(t0), connection_header=hdr("/asteroid/mesh", m, {"amigo_shape": shape}, latched=True))
+
+        def joint_tf(ns, jt, t, angle=0.0):
+            typ, par, ch, xyz, q, axis = jt
+            tr = TransformStamped()
+            tr.header.stamp = T(t)
+            tr.header.frame_id = ns + "/" + par
+            tr.child_frame_id = ns + "/" + ch
+            tr.transform.translation.x, tr.transform.translation.y, tr.transform.translation.z = xyz
+            if angle != 0.0:
+                n = math.sqrt(sum(x * x for x in axis)) or 1.0
+                h = 0.5 * angle
+                q = q_mul(q, (math.sin(h) * axis[0] / n, math.sin(h) * axis[1] / n, math.sin(h) * axis[2] / n, math.cos(h)))
+            tr.transform.rotation.x, tr.transform.rotation.y, tr.transform.rotation.z, tr.transform.rotation.w = q
+            return tr
+
+        # the URDF's fixed joints of every robot, once (latched), as robot_state_publisher sends them
+        st_msg = TFMessage()
+        for ns, _, _ in data:
+            for jt in joints:
+                if jt[0] == "fixed":
+                    st_msg.transforms.append(joint_tf(ns, jt, t0))
+        if st_msg.transforms:
+            bag.write("/tf_static", st_msg, RT(t0), connection_header=hdr("/tf_static", st_msg, {"amigo_urdf": urdf}, latched=True))
+
+        # the logged plans: hop_plan + planned_path (launch -> aim point), time-ordered with the rest below
+        plan_events = []
+        for k, (ns, sname, rows) in enumerate(data):
+            for (tp, tgt, lift_s, burn_s, coast_s) in plans[sname]:
+                plan_events.append((tp, k, tgt, lift_s, burn_s, coast_s))
+        plan_events.sort()
+        nan = float("nan")
+
+        def write_plan(ev_):
+            tp, k, tgt, lift_s, burn_s, coast_s = ev_
+            ns, sname, rows = data[k]
+            j = max(0, max((i for i, r in enumerate(rows) if r["t_s"] <= tp + 1e-9), default=0))
+            x0 = (rows[j]["x_m"], rows[j]["y_m"], rows[j]["z_m"])
+            hp = HopPlan()
+            hp.header.stamp = T(tp)
+            hp.header.frame_id = "asteroid_fixed"
+            hp.robot = ns
+            leg = HopLeg()
+            leg.launch_m = Point(*x0)
+            leg.target_m = Point(*tgt)
+            leg.burn_dir.x = leg.burn_dir.y = leg.burn_dir.z = nan
+            leg.burn_s = burn_s
+            leg.burn_end_position_m = Point(nan, nan, nan)
+            leg.burn_end_velocity_mps.x = leg.burn_end_velocity_mps.y = leg.burn_end_velocity_mps.z = nan
+            leg.tof_s = coast_s
+            leg.landing_m = Point(nan, nan, nan)
+            leg.landing_error_m = leg.dv_mps = leg.propellant_kg = nan
+            hp.legs = [leg]
+            hp.total_dv_mps = hp.total_propellant_kg = hp.plan_wall_s = nan
+            bag.write("/%s/hop_plan" % ns, hp, RT(tp), connection_header=hdr("/%s/hop_plan" % ns, hp, {"amigo_scenario_robot": sname}, latched=True))
+            pp = Path()
+            pp.header.stamp = T(tp)
+            pp.header.frame_id = "asteroid_fixed"
+            for (tt, p) in ((tp, x0), (tp + lift_s + burn_s + coast_s, tgt)):
+                ps = PoseStamped()
+                ps.header.stamp = T(tt)
+                ps.header.frame_id = "asteroid_fixed"
+                ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = p
+                ps.pose.orientation.w = 1.0
+                pp.poses.append(ps)
+            bag.write("/%s/planned_path" % ns, pp, RT(tp), connection_header=hdr("/%s/planned_path" % ns, pp, {"amigo_scenario_robot": sname}, latched=True))
+        ip = 0
+        wheel_angle = [0.0 for _ in data]
+        wheel_last = [None for _ in data]   # (t, wheel_radps) of the robot's previous row
 
         flown = [[] for _ in data]      # poses (t, x, y, z, q) per robot
         flown_pub = [0 for _ in data]  # poses count at the last publication
@@ -284,7 +434,7 @@ def main():
                 ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = x, y, z
                 ps.pose.orientation.x, ps.pose.orientation.y, ps.pose.orientation.z, ps.pose.orientation.w = q
                 p.poses.append(ps)
-            bag.write("/%s/flown_path" % ns, p, T(t), connection_header=hdr("/%s/flown_path" % ns, p, {"amigo_scenario_robot": data[k][1]}, latched=True))
+            bag.write("/%s/flown_path" % ns, p, RT(t), connection_header=hdr("/%s/flown_path" % ns, p, {"amigo_scenario_robot": data[k][1]}, latched=True))
             flown_pub[k] = len(flown[k])
 
         i = 0
@@ -296,10 +446,13 @@ def main():
             while i < n and events[i][0] == t:
                 group.append(events[i])
                 i += 1
+            while ip < len(plan_events) and plan_events[ip][0] <= t + 1e-9:
+                write_plan(plan_events[ip])
+                ip += 1
             if last_clock is None or t > last_clock:
                 c = Clock()
                 c.clock = T(t)
-                bag.write("/clock", c, T(t), connection_header=hdr("/clock", c))
+                bag.write("/clock", c, RT(t), connection_header=hdr("/clock", c))
                 last_clock = t
             tfm = TFMessage()
             tfm.transforms.append(spin_tf(t))
@@ -315,6 +468,14 @@ def main():
                     row["x_m"], row["y_m"], row["z_m"])
                 tr.transform.rotation.x, tr.transform.rotation.y, tr.transform.rotation.z, tr.transform.rotation.w = q
                 tfm.transforms.append(tr)
+                # wheel angle: trapezoidal integral of the wheel speed over every CSV row up to this one
+                for jj in range(0 if wheel_last[k] is None else wheel_last[k][2] + 1, j + 1):
+                    rr = rows[jj]
+                    if wheel_last[k] is not None:
+                        wheel_angle[k] += 0.5 * (rr["wheel_radps"] + wheel_last[k][1]) * (rr["t_s"] - wheel_last[k][0])
+                    wheel_last[k] = (rr["t_s"], rr["wheel_radps"], jj)
+                for jt in wheel:
+                    tfm.transforms.append(joint_tf(ns, jt, t, math.fmod(wheel_angle[k], 2.0 * math.pi)))
 
                 o = Odometry()
                 o.header.stamp = T(t)
@@ -327,7 +488,7 @@ def main():
                 o.twist.twist.linear.x, o.twist.twist.linear.y, o.twist.twist.linear.z = vb
                 o.twist.twist.angular.x, o.twist.twist.angular.y, o.twist.twist.angular.z = (
                     row["wx_radps"], row["wy_radps"], row["wz_radps"])
-                bag.write("/%s/odom" % ns, o, T(t), connection_header=hdr("/%s/odom" % ns, o, {"amigo_scenario_robot": sname}))
+                bag.write("/%s/odom" % ns, o, RT(t), connection_header=hdr("/%s/odom" % ns, o, {"amigo_scenario_robot": sname}))
 
                 if j == 0 or row["mode"] != rows[j - 1]["mode"]:
                     s = RobotStatus()
@@ -343,8 +504,8 @@ def main():
                     s.hops_done = max(0, hop - 1) if row["mode"] in ("burn", "coast") else hop
                     s.propellant_kg = load - row["propellant_kg"]
                     s.faults = 0
-                    s.uprighting_events = 0  # not in the CSV (summary.json has the total)
-                    bag.write("/%s/robot_status" % ns, s, T(t), connection_header=hdr("/%s/robot_status" % ns, s, {"amigo_scenario_robot": sname}, latched=True))
+                    s.uprighting_events = up_count[k][j]  # entries into UPRIGHT so far (as summary.json counts)
+                    bag.write("/%s/robot_status" % ns, s, RT(t), connection_header=hdr("/%s/robot_status" % ns, s, {"amigo_scenario_robot": sname}, latched=True))
 
                 fl = flown[k]
                 if not fl or math.dist(fl[-1][1:4], (row["x_m"], row["y_m"], row["z_m"])) >= FLOWN_STEP_M:
@@ -353,8 +514,11 @@ def main():
                     if len(fl) > flown_pub[k]:
                         write_path(k, t)
                     next_path_t[k] = t + PATH_PERIOD_S
-            bag.write("/tf", tfm, T(t), connection_header=hdr("/tf", tfm))
+            bag.write("/tf", tfm, RT(t), connection_header=hdr("/tf", tfm))
         t_end = events[-1][0]
+        while ip < len(plan_events):
+            write_plan(plan_events[ip])
+            ip += 1
         for k in range(len(data)):
             ns, sname, rows = data[k]
             last = rows[-1]
