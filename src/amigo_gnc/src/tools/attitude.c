@@ -9,6 +9,7 @@
 
 #include "amigo_dynamics/urdf_model.h"
 #include "amigo_dynamics/vec.h"
+#include "amigo_gnc/asmc_yaml.h"
 #include "amigo_gnc/attsim.h"
 
 #ifndef AMIGO_URDF_FILE
@@ -28,7 +29,8 @@ static void usage(FILE *f)
             "  --inertia Jxx,Jyy,Jzz[,Jxy,Jxz,Jyz]  plant inertia [kg m^2] (overrides the URDF's)\n"
             "  --thrust N          thrust per nozzle [N] (default 30e-6, the paper's text)\n"
             "  --arms RIN,ROUT     nozzle moment arms [m] (overrides the URDF's)\n"
-            "  --gains FILE        ASMC gains YAML (flat keys as in config/asmc.yaml)\n"
+            "  --gains FILE        ASMC gains YAML (flat keys as in config/asmc.yaml; its u_levels_xy and dt_s are\n"
+            "                      replaced by the levels of --thrust/--arms and by --dt)\n"
             "  --dt S              control / valve period [s] (default 0.5)\n"
             "  --h S               RK4 step [s] (default 0.25)\n"
             "  --stuck I           nozzle I (0..7) stuck closed (fault injection)\n"
@@ -63,62 +65,6 @@ static int parse_num(const char *s, double *x)
 {
     int n;
     return parse_list(s, x, 1, 1, &n);
-}
-
-/* Flat YAML subset: "key: number" or "key: [a, b, c]", '#' comments. */
-static int load_gains(const char *path, amigo_asmc_params *a)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) { fprintf(stderr, "amigo_attitude: cannot open gains file '%s': %s\n", path, strerror(errno)); return -1; }
-    char line[512];
-    int ln = 0;
-    while (fgets(line, sizeof line, f)) {
-        ++ln;
-        char *h = strchr(line, '#');
-        if (h) *h = '\0';
-        char *c = line;
-        while (*c == ' ' || *c == '\t') ++c;
-        size_t L = strlen(c);
-        while (L > 0 && (c[L - 1] == '\n' || c[L - 1] == '\r' || c[L - 1] == ' ' || c[L - 1] == '\t')) c[--L] = '\0';
-        if (L == 0) continue;
-        char *colon = strchr(c, ':');
-        if (!colon) goto bad;
-        *colon = '\0';
-        char *key = c, *val = colon + 1;
-        while (*val == ' ') ++val;
-        double v[3];
-        int n = 0;
-        if (*val == '[') {
-            char *e = strchr(val, ']');
-            if (!e) goto bad;
-            *e = '\0';
-            if (parse_list(val + 1, v, 3, 3, &n)) goto bad;
-        } else if (parse_list(val, v, 1, 1, &n)) goto bad;
-        struct { const char *k; double *d; int n; } map[] = {
-            {"k1", &a->k1, 1}, {"tau", a->tau, 3}, {"sigma", a->sigma, 3}, {"beta", &a->beta, 1},
-            {"p", &a->p, 1}, {"k2_0", &a->k2_0, 1}, {"k3_0", &a->k3_0, 1}, {"k2_max", &a->k2_max, 1},
-            {"k3_max", &a->k3_max, 1}, {"adapt_deadzone", &a->adapt_deadzone, 1}, {"u_max_z", &a->u_max_z, 1},
-            {"dt_s", &a->dt_s, 1}, {"omega_slew_max", &a->omega_slew_max, 1}};
-        int found = 0;
-        for (size_t i = 0; i < sizeof map / sizeof map[0]; ++i)
-            if (strcmp(key, map[i].k) == 0) {
-                if (n != map[i].n) goto bad;
-                for (int j = 0; j < n; ++j) map[i].d[j] = v[j];
-                found = 1;
-            }
-        if (!found) {
-            fprintf(stderr, "amigo_attitude: %s:%d: unknown key '%s'\n", path, ln, key);
-            fclose(f);
-            return -1;
-        }
-        continue;
-    bad:
-        fprintf(stderr, "amigo_attitude: %s:%d: expected 'key: number' or 'key: [a, b, c]'\n", path, ln);
-        fclose(f);
-        return -1;
-    }
-    fclose(f);
-    return 0;
 }
 
 typedef struct out_ctx {
@@ -213,7 +159,16 @@ int main(int argc, char **argv)
     double nq = sqrt(q0[0] * q0[0] + q0[1] * q0[1] + q0[2] * q0[2] + q0[3] * q0[3]);
     if (!(nq >= 0.5 && nq <= 2.0)) { fprintf(stderr, "amigo_attitude: --q0 norm %.6g is not near 1\n", nq); return 2; }
     if (fabs(nq - 1.0) > 1e-9) fprintf(stderr, "amigo_attitude: warning: q0 norm is %.6f, normalised\n", nq);
-    if (gains && load_gains(gains, &p.asmc)) return 2;
+    if (gains) {
+        /* libyaml reader shared with the rest of the project (asmc_yaml.h); u_levels_xy and dt_s below follow the
+           actuator model and --dt (a gains file's values of these are replaced, as before) */
+        amigo_errbuf eb = {{0}};
+        amigo_status gs = amigo_asmc_params_load_yaml(gains, &p.asmc, &eb);
+        if (gs != AMIGO_OK) {
+            fprintf(stderr, "amigo_attitude: gains file: %s (%s)\n", eb.msg, amigo_status_str(gs));
+            return 2;
+        }
+    }
     if (!have_inertia || !have_arms) {
         /* mass properties and nozzle geometry from the robot model (issue 2: from the URDF, not copied numbers) */
         amigo_urdf_model m;
