@@ -25,3 +25,12 @@ uint32 FAULT_PLAN_FAILED=4
 uint32 FAULT_BAD_INPUT=8
 uint32 FAULT_PROPELLANT_LOW=16
 uint32 uprighting_events         # [-] up-righting manoeuvres so far
+# route bookkeeping of the on-board hop executive (amigo_gnc hopexec.h amigo_hopexec_stats)
+uint32 sites_planned             # [-] sites in the route
+uint32 sites_reached             # [-] sites where the robot came to rest within site_tolerance_m
+uint32 hops                      # [-] hops launched (corrections included; hops_done counts the sequencer's)
+float64[] landing_errors_m       # [m] per landing: rest point to the hop's aim point
+uint32 bounces                   # [-] bounces over all landings
+bool route_done                  # the route is finished (DONE)
+float64 altitude_m               # [m] CoM signed distance to the surface (the executive's map)
+float64 tilt_rad                 # [rad] body +z to the local surface normal
