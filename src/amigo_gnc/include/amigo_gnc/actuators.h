@@ -63,7 +63,8 @@ typedef struct amigo_actuators_params {
     double r_inner_m;             /**< [m] inner nozzle moment arm, > 0 (assumed 0.015)                  */
     double r_outer_m;             /**< [m] outer nozzle moment arm, > r_inner (assumed 0.035), <= 0.05 (chip) */
     double chip_z_B_m;            /**< [m] z of the chip plane in body axes from the CoM (force application
-                                       point only: thrust along z gives no torque from this offset)       */
+                                       point only: thrust along z gives no torque from this offset; default:
+                                       the URDF robot's nozzle exits, amigo_robot_params_default()'s -0.08863) */
     double isp_s;                 /**< [s] specific impulse, > 0 (assumed 60, sublimate cold gas 50-70)  */
     double g0_mps2;               /**< [m/s^2] standard gravity for Isp, 9.80665                         */
     double propellant_kg;         /**< [kg] propellant load in the tank at init, >= 0 (assumed 0.010)    */

@@ -139,8 +139,8 @@ typedef struct amigo_planner_params {
     double period_s;             /**< [s] spin period about +z of A, > 0 (no silent default: 0 must be set) */
     /* robot (assumed values, NOTES.md "The robot"; programs set mass_kg from urdf/amigo.urdf, e.g. amigo_hop) */
     double thrust_N;             /**< [N] total burn thrust, 8 nozzles x 30 uN = 2.4e-4, > 0 */
-    double mass_kg;              /**< [kg] robot mass at the start of the burn, > 0 (default 1.055459, the hand model
-                                       without cameras; the URDF robot is 1.06546) */
+    double mass_kg;              /**< [kg] robot mass at the start of the burn, > 0 (default: the URDF robot's 1.06546,
+                                       amigo_robot_params_default().mass_kg) */
     double isp_s;                /**< [s] specific impulse (assumed 60, sublimate cold gas), > 0 */
     int mass_flow;               /**< [-] 1: m(t) = m0 - mdot t during the burn; 0: constant mass */
     double propellant_kg;        /**< [kg] propellant available per hop, > 0 (assumed 0.010) */

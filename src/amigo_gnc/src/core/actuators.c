@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/asmc.h"
 
@@ -14,7 +15,10 @@ amigo_actuators_params amigo_actuators_params_default(void)
     p.thrust_n = 30e-6;               /* paper text (NOTES.md: [14] says milli-newton; kept a parameter) */
     p.r_inner_m = 0.015;              /* assumed, fits the 10 cm chip */
     p.r_outer_m = 0.035;
-    p.chip_z_B_m = -0.0789;           /* cube bottom face: 0.05 m below the cube centre, CoM 0.0289 m above it */
+    /* the nozzle exits on the chip's outer face, relative to the CoM, of the URDF robot through robot.c's
+       documented copy (test_urdf_model.c fails when it drifts from urdf/amigo.urdf; -0.08863 m); the
+       mission runner sets it from the URDF itself. No effect on torques: thrust is along z. */
+    p.chip_z_B_m = amigo_robot_params_default().r_nozzle_B_m[0][2];
     p.isp_s = 60.0;                   /* assumed, sublimate cold gas 50-70 s */
     p.g0_mps2 = 9.80665;
     p.propellant_kg = 0.010;          /* assumed 10 g load */

@@ -7,6 +7,7 @@
 
 #include "amigo_dynamics/integrator.h"
 #include "amigo_dynamics/orbit.h"
+#include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 
 /* state of the planner's own arcs: [r v] + 4 sensitivity columns of 6 */
@@ -67,7 +68,9 @@ amigo_planner_params amigo_planner_params_default(void)
     memset(&p, 0, sizeof p);
     p.period_s = 0.0;
     p.thrust_N = 8.0 * 30e-6;
-    p.mass_kg = 1.055459;
+    /* the URDF robot's mass through robot.c's documented copy (test_urdf_model.c fails when that copy drifts
+       from urdf/amigo.urdf); programs set it from the URDF itself (amigo_hop, the hop planner node) */
+    p.mass_kg = amigo_robot_params_default().mass_kg;
     p.isp_s = 60.0;
     p.mass_flow = 1;
     p.propellant_kg = 0.010;

@@ -1,7 +1,8 @@
 /* Unit tests of actuators.h (the actuator bridge core).
  * References: closed forms (torque = r x F with the layout table of actuators.h; level = F r;
  * propellant = F t / (Isp g0); wheel speed = W + tau dt / J), the timing rules documented in
- * actuators.h (watchdog, minimum on-time latch), and every negative status. Tolerances: 1e-12
+ * actuators.h (watchdog, minimum on-time latch), the default nozzle layout against robot.c's copy of
+ * urdf/amigo.urdf (drift-checked there against the URDF), and every negative status. Tolerances: 1e-12
  * relative (+ 1e-24 N m / 1e-18 kg absolute) for quantities computed in a different order; exact
  * comparisons for copies and for counts. */
 #include <check.h>
@@ -9,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/actuators.h"
 
@@ -79,6 +81,28 @@ START_TEST(params_validate_and_levels)
     ck_assert_int_eq(amigo_actuators_init(&p, NULL), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_actuators_reset(NULL, &s), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_actuators_reset(&p, NULL), AMIGO_ERR_NULL);
+}
+END_TEST
+
+START_TEST(default_layout_is_the_urdf_robots)
+{
+    /* default nozzle positions (arms and chip plane) = robot.c's copy of urdf/amigo.urdf's nozzle exits
+       relative to the CoM (test_urdf_model.c fails when that copy drifts from the URDF); 1e-12 m: the same
+       decimal numbers on both sides, only the sign and copy paths differ */
+    const amigo_actuators_params p = amigo_actuators_params_default();
+    const amigo_robot_params rp = amigo_robot_params_default();
+    ck_assert(p.chip_z_B_m == rp.r_nozzle_B_m[0][2]);
+    for (unsigned i = 0; i < AMIGO_ACTUATORS_N_NOZZLES; ++i) {
+        double r[3];
+        ck_assert_int_eq(amigo_actuators_nozzle_position(&p, i, r), AMIGO_OK);
+        for (int k = 0; k < 3; ++k)
+            ck_assert_msg(fabs(r[k] - rp.r_nozzle_B_m[i][k]) <= 1e-12, "nozzle %u axis %d: %.17g vs the robot's %.17g",
+                          i, k, r[k], rp.r_nozzle_B_m[i][k]);
+    }
+    /* below the cube's bottom face (the cube corners' lowest z), as the chip is */
+    double zmin = 0.0;
+    for (size_t k = 0; k < rp.contact_shape.n_corners; ++k) zmin = fmin(zmin, rp.contact_shape.r_corner_B_m[k][2]);
+    ck_assert(p.chip_z_B_m < zmin && p.chip_z_B_m > zmin - 0.002);
 }
 END_TEST
 
@@ -409,6 +433,7 @@ int main(void)
     Suite *su = suite_create("actuators");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, params_validate_and_levels);
+    tcase_add_test(tc, default_layout_is_the_urdf_robots);
     tcase_add_test(tc, levels_give_their_torque_and_nozzles);
     tcase_add_test(tc, hop_burn_fires_all_nozzles_and_propellant_by_isp);
     tcase_add_test(tc, lift_mode_balanced_pairs);

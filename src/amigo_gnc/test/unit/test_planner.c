@@ -18,6 +18,8 @@
  *   equation), 1e-12 relative (same formula, different evaluation order).
  * - Constructed geometry: a prism with a 40 m ridge between launch and target (terrain refusal; a
  *   high lob over it must pass), hops requiring more than the escape speed (escape refusal).
+ * - Default mass: robot.c's copy of the URDF robot's (drift-checked there against urdf/amigo.urdf) and
+ *   the URDF's 1.0655 kg to 0.1 g.
  * Full meshes (49152-face Itokawa, 14744-face Bennu) are used for the landing tests: each hop plans
  * in < 1 s and re-propagates in < 1 s here.
  */
@@ -28,6 +30,7 @@
 
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/orbit.h"
+#include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/planner.h"
@@ -509,6 +512,17 @@ START_TEST(path_and_fly_burn)
 }
 END_TEST
 
+START_TEST(default_mass_is_the_urdf_robots)
+{
+    /* the default mass is robot.c's copy of the URDF robot's (test_urdf_model.c fails when that copy drifts
+       from urdf/amigo.urdf): equal to it, and 1.0655 kg to 0.1 g (the URDF's total, the bound
+       test_urdf_model.c uses), which the hand model without cameras (1.055459 kg) fails by 10 g */
+    const amigo_planner_params p = amigo_planner_params_default();
+    ck_assert(p.mass_kg == amigo_robot_params_default().mass_kg);
+    ck_assert_msg(fabs(p.mass_kg - 1.0655) <= 1e-4, "default mass %.9g kg", p.mass_kg);
+}
+END_TEST
+
 START_TEST(params_and_negative_statuses)
 {
     amigo_planner_params p = amigo_planner_params_default();
@@ -697,6 +711,7 @@ int main(void)
     Suite *s = suite_create("planner");
     TCase *tc = tcase_create("planner");
     tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, default_mass_is_the_urdf_robots);
     tcase_add_test(tc, params_and_negative_statuses);
     tcase_add_test(tc, tube_model_agrees_with_exact_newton);
     tcase_add_test(tc, dv_trade_and_least_propellant_tof);
