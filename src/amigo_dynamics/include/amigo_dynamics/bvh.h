@@ -59,6 +59,29 @@ typedef struct amigo_bvh_closest_result {
  */
 amigo_status amigo_bvh_create(const amigo_shape *s, amigo_bvh **out);
 
+/**
+ * Reserve a tree that amigo_bvh_build() (re)builds in place, without allocation, over meshes of up to
+ * @p max_faces faces and @p max_vertices vertices (the build's scratch is kept with it). Used where a
+ * tree is rebuilt in a loop, e.g. the local terrain patch (terrain_patch.h). The tree is empty until
+ * the first successful build: queries on it return AMIGO_ERR_STATE, amigo_bvh_n_faces() 0.
+ * @param max_faces    capacity in faces, >= 1
+ * @param max_vertices capacity in vertices, >= 3
+ * @param out          the new tree (written only on success; free with amigo_bvh_destroy())
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_RANGE (a capacity out of range), AMIGO_ERR_NOMEM
+ */
+amigo_status amigo_bvh_create_capacity(size_t max_faces, size_t max_vertices, amigo_bvh **out);
+
+/**
+ * (Re)build a tree made by amigo_bvh_create_capacity() over @p s, in place: no allocation; the result
+ * is the tree amigo_bvh_create() builds from the same mesh (same nodes, faces, normals, pseudo-normals).
+ * The mesh is checked before anything is written: on AMIGO_ERR_MESH / AMIGO_ERR_CAPACITY the previous
+ * tree is kept. The tree keeps its own copy of the geometry (@p s may change afterwards).
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_STATE (the tree came from amigo_bvh_create()),
+ *         AMIGO_ERR_MESH (as amigo_bvh_create()), AMIGO_ERR_CAPACITY (more faces or vertices than reserved),
+ *         AMIGO_ERR_INTERNAL (the tree is then empty)
+ */
+amigo_status amigo_bvh_build(amigo_bvh *b, const amigo_shape *s);
+
 /** Release a tree (NULL-safe). */
 void amigo_bvh_destroy(amigo_bvh *b);
 
@@ -75,7 +98,7 @@ int amigo_bvh_depth(const amigo_bvh *b);
  * Bounding box of the whole mesh.
  * @param lo_A_m [m] lower corner, asteroid_fixed
  * @param hi_A_m [m] upper corner, asteroid_fixed
- * @return AMIGO_OK, AMIGO_ERR_NULL
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_STATE (an empty capacity tree, amigo_bvh_create_capacity())
  */
 amigo_status amigo_bvh_bounds(const amigo_bvh *b, double lo_A_m[3], double hi_A_m[3]);
 
@@ -83,7 +106,7 @@ amigo_status amigo_bvh_bounds(const amigo_bvh *b, double lo_A_m[3], double hi_A_
  * Closest point of the mesh to a point (exact; point-triangle distance after Ericson 5.1.5).
  * @param r_PO_A_m [m] query point, asteroid_fixed
  * @param out      result (untouched on failure)
- * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_STATE (an empty capacity tree)
  */
 amigo_status amigo_bvh_closest(const amigo_bvh *b, const double r_PO_A_m[3], amigo_bvh_closest_result *out);
 
@@ -97,7 +120,7 @@ amigo_status amigo_bvh_closest(const amigo_bvh *b, const double r_PO_A_m[3], ami
  * @param t_hit      out: parameter of the nearest hit (untouched when *hit = 0); may be NULL
  * @param face       out: face of the nearest hit (untouched when *hit = 0); may be NULL
  * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE (origin, dir or NaN t_max),
- *         AMIGO_ERR_RANGE (zero direction or t_max < 0)
+ *         AMIGO_ERR_RANGE (zero direction or t_max < 0), AMIGO_ERR_STATE (an empty capacity tree)
  */
 amigo_status amigo_bvh_raycast(const amigo_bvh *b, const double origin_A_m[3], const double dir_A[3], double t_max,
                                int *hit, double *t_hit, uint32_t *face);

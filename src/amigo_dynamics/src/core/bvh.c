@@ -29,6 +29,15 @@ typedef struct bvh_facedata {
     double n_vert[9];  /* vertex k angle-weighted pseudo-normal */
 } bvh_facedata;
 
+typedef struct build_prim {
+    double lo[3], hi[3], c[3];
+    uint32_t face;
+} build_prim;
+
+typedef struct edge_rec {
+    uint32_t lo, hi, face, k;
+} edge_rec;
+
 struct amigo_bvh {
     size_t n_faces, n_nodes;
     int depth;
@@ -37,14 +46,14 @@ struct amigo_bvh {
     uint32_t *tri_face;  /* tree order -> face index */
     bvh_tri *face_tris;  /* face order */
     bvh_facedata *fd;    /* face order */
+    /* amigo_bvh_create_capacity() only: capacity and the build's scratch, kept for amigo_bvh_build() */
+    size_t cap_faces, cap_vertices;
+    build_prim *prims;
+    edge_rec *edges;
+    double *vsum;
 };
 
 /* ---------------------------------------------------------------- build */
-
-typedef struct build_prim {
-    double lo[3], hi[3], c[3];
-    uint32_t face;
-} build_prim;
 
 typedef struct build_ctx {
     build_prim *prims;
@@ -183,10 +192,6 @@ static double tri_angle(const double p[3], const double q[3], const double r[3])
     return atan2(amigo_v3_norm(c), amigo_v3_dot(u, v));
 }
 
-typedef struct edge_rec {
-    uint32_t lo, hi, face, k;
-} edge_rec;
-
 static int edge_cmp(const void *a, const void *b)
 {
     const edge_rec *x = a, *y = b;
@@ -196,9 +201,9 @@ static int edge_cmp(const void *a, const void *b)
     return 0;
 }
 
-amigo_status amigo_bvh_create(const amigo_shape *s, amigo_bvh **out)
+/* the checks of a build, before anything is written: index ranges, finite vertices, no degenerate face */
+static amigo_status mesh_check(const amigo_shape *s)
 {
-    if (s == NULL || out == NULL) return AMIGO_ERR_NULL;
     if (s->n_faces == 0 || s->n_vertices < 3 || s->v_PO_A_m == NULL || s->faces == NULL) return AMIGO_ERR_MESH;
     if (s->n_faces > UINT32_MAX / 4) return AMIGO_ERR_MESH;
     const size_t nf = s->n_faces, nv = s->n_vertices;
@@ -206,25 +211,25 @@ amigo_status amigo_bvh_create(const amigo_shape *s, amigo_bvh **out)
         if (!isfinite(s->v_PO_A_m[i])) return AMIGO_ERR_MESH;
     for (size_t i = 0; i < 3 * nf; ++i)
         if (s->faces[i] >= nv) return AMIGO_ERR_MESH;
+    for (size_t f = 0; f < nf; ++f) {
+        const uint32_t *ix = &s->faces[3 * f];
+        if (ix[0] == ix[1] || ix[1] == ix[2] || ix[0] == ix[2]) return AMIGO_ERR_MESH;
+        const double *a = &s->v_PO_A_m[3 * ix[0]], *b = &s->v_PO_A_m[3 * ix[1]], *c = &s->v_PO_A_m[3 * ix[2]];
+        double e1[3], e2[3], n[3];
+        amigo_v3_sub(e1, b, a);
+        amigo_v3_sub(e2, c, a);
+        amigo_v3_cross(n, e1, e2);
+        if (!(amigo_v3_norm(n) > 1e-14 * amigo_v3_norm(e1) * amigo_v3_norm(e2))) return AMIGO_ERR_MESH;
+    }
+    return AMIGO_OK;
+}
 
-    amigo_bvh *b = calloc(1, sizeof *b);
-    build_prim *prims = malloc(nf * sizeof *prims);
-    edge_rec *edges = malloc(3 * nf * sizeof *edges);
-    double *vsum = calloc(3 * nv, sizeof *vsum);
-    if (b != NULL) {
-        b->nodes = malloc((2 * nf) * sizeof *b->nodes);
-        b->tris = malloc(nf * sizeof *b->tris);
-        b->tri_face = malloc(nf * sizeof *b->tri_face);
-        b->face_tris = malloc(nf * sizeof *b->face_tris);
-        b->fd = calloc(nf, sizeof *b->fd);
-    }
-    if (b == NULL || prims == NULL || edges == NULL || vsum == NULL || b->nodes == NULL || b->tris == NULL ||
-        b->tri_face == NULL || b->face_tris == NULL || b->fd == NULL) {
-        free(prims); free(edges); free(vsum);
-        amigo_bvh_destroy(b);
-        return AMIGO_ERR_NOMEM;
-    }
+/* the build proper into b's arrays (sized for s) with the given scratch; s has passed mesh_check() */
+static amigo_status build_into(amigo_bvh *b, const amigo_shape *s, build_prim *prims, edge_rec *edges, double *vsum)
+{
+    const size_t nf = s->n_faces, nv = s->n_vertices;
     b->n_faces = nf;
+    for (size_t i = 0; i < 3 * nv; ++i) vsum[i] = 0.0;
 
     /* faces, normals, vertex pseudo-normal sums */
     for (size_t f = 0; f < nf; ++f) {
@@ -238,12 +243,6 @@ amigo_status amigo_bvh_create(const amigo_shape *s, amigo_bvh **out)
         amigo_v3_sub(e2, t->c, t->a);
         amigo_v3_cross(n, e1, e2);
         double area2 = amigo_v3_norm(n);
-        if (!(area2 > 1e-14 * amigo_v3_norm(e1) * amigo_v3_norm(e2)) || ix[0] == ix[1] || ix[1] == ix[2] ||
-            ix[0] == ix[2]) {
-            free(prims); free(edges); free(vsum);
-            amigo_bvh_destroy(b);
-            return AMIGO_ERR_MESH;
-        }
         amigo_v3_scale(b->fd[f].n, 1.0 / area2, n);
         const double *P[3] = {t->a, t->b, t->c};
         for (int k = 0; k < 3; ++k) {
@@ -295,13 +294,84 @@ amigo_status amigo_bvh_create(const amigo_shape *s, amigo_bvh **out)
         b->tri_face[i] = prims[i].face;
         b->tris[i] = b->face_tris[prims[i].face];
     }
-    free(prims); free(edges); free(vsum);
-    if (b->depth + 2 > AMIGO_BVH_STACK) { /* cannot happen for n_faces < 2^32 (see AMIGO_BVH_SAH_DEPTH) */
+    /* cannot happen for n_faces < 2^32 (see AMIGO_BVH_SAH_DEPTH) */
+    if (b->depth + 2 > AMIGO_BVH_STACK) return AMIGO_ERR_INTERNAL;
+    return AMIGO_OK;
+}
+
+/* a tree with arrays for nf faces (and, when scratch is set, the build scratch for nf faces, nv vertices) */
+static amigo_bvh *bvh_alloc(size_t nf, size_t nv, int scratch)
+{
+    amigo_bvh *b = calloc(1, sizeof *b);
+    if (b == NULL) return NULL;
+    b->nodes = malloc((2 * nf) * sizeof *b->nodes);
+    b->tris = malloc(nf * sizeof *b->tris);
+    b->tri_face = malloc(nf * sizeof *b->tri_face);
+    b->face_tris = malloc(nf * sizeof *b->face_tris);
+    b->fd = calloc(nf, sizeof *b->fd);
+    int ok = b->nodes != NULL && b->tris != NULL && b->tri_face != NULL && b->face_tris != NULL && b->fd != NULL;
+    if (scratch) {
+        b->prims = malloc(nf * sizeof *b->prims);
+        b->edges = malloc(3 * nf * sizeof *b->edges);
+        b->vsum = malloc(3 * nv * sizeof *b->vsum);
+        ok = ok && b->prims != NULL && b->edges != NULL && b->vsum != NULL;
+        b->cap_faces = nf;
+        b->cap_vertices = nv;
+    }
+    if (!ok) {
         amigo_bvh_destroy(b);
-        return AMIGO_ERR_INTERNAL;
+        return NULL;
+    }
+    return b;
+}
+
+amigo_status amigo_bvh_create(const amigo_shape *s, amigo_bvh **out)
+{
+    if (s == NULL || out == NULL) return AMIGO_ERR_NULL;
+    amigo_status st = mesh_check(s);
+    if (st != AMIGO_OK) return st;
+    const size_t nf = s->n_faces, nv = s->n_vertices;
+    amigo_bvh *b = bvh_alloc(nf, nv, 0);
+    build_prim *prims = malloc(nf * sizeof *prims);
+    edge_rec *edges = malloc(3 * nf * sizeof *edges);
+    double *vsum = malloc(3 * nv * sizeof *vsum);
+    if (b == NULL || prims == NULL || edges == NULL || vsum == NULL) {
+        free(prims); free(edges); free(vsum);
+        amigo_bvh_destroy(b);
+        return AMIGO_ERR_NOMEM;
+    }
+    st = build_into(b, s, prims, edges, vsum);
+    free(prims); free(edges); free(vsum);
+    if (st != AMIGO_OK) {
+        amigo_bvh_destroy(b);
+        return st;
     }
     *out = b;
     return AMIGO_OK;
+}
+
+amigo_status amigo_bvh_create_capacity(size_t max_faces, size_t max_vertices, amigo_bvh **out)
+{
+    if (out == NULL) return AMIGO_ERR_NULL;
+    if (max_faces == 0 || max_vertices < 3 || max_faces > UINT32_MAX / 4 || max_vertices > SIZE_MAX / 64)
+        return AMIGO_ERR_RANGE;
+    amigo_bvh *b = bvh_alloc(max_faces, max_vertices, 1);
+    if (b == NULL) return AMIGO_ERR_NOMEM;
+    b->n_faces = 0; /* empty until the first amigo_bvh_build() */
+    *out = b;
+    return AMIGO_OK;
+}
+
+amigo_status amigo_bvh_build(amigo_bvh *b, const amigo_shape *s)
+{
+    if (b == NULL || s == NULL) return AMIGO_ERR_NULL;
+    if (b->prims == NULL) return AMIGO_ERR_STATE; /* made by amigo_bvh_create(): no build capacity */
+    amigo_status st = mesh_check(s);
+    if (st != AMIGO_OK) return st;
+    if (s->n_faces > b->cap_faces || s->n_vertices > b->cap_vertices) return AMIGO_ERR_CAPACITY;
+    st = build_into(b, s, b->prims, b->edges, b->vsum);
+    if (st != AMIGO_OK) b->n_faces = 0;
+    return st;
 }
 
 void amigo_bvh_destroy(amigo_bvh *b)
@@ -312,6 +382,9 @@ void amigo_bvh_destroy(amigo_bvh *b)
     free(b->tri_face);
     free(b->face_tris);
     free(b->fd);
+    free(b->prims);
+    free(b->edges);
+    free(b->vsum);
     free(b);
 }
 
@@ -322,6 +395,7 @@ int amigo_bvh_depth(const amigo_bvh *b) { return b ? b->depth : 0; }
 amigo_status amigo_bvh_bounds(const amigo_bvh *b, double lo_A_m[3], double hi_A_m[3])
 {
     if (b == NULL || lo_A_m == NULL || hi_A_m == NULL) return AMIGO_ERR_NULL;
+    if (b->n_faces == 0) return AMIGO_ERR_STATE;
     amigo_v3_copy(lo_A_m, b->nodes[0].lo);
     amigo_v3_copy(hi_A_m, b->nodes[0].hi);
     return AMIGO_OK;
@@ -405,6 +479,7 @@ amigo_status amigo_bvh_closest(const amigo_bvh *b, const double r_PO_A_m[3], ami
 {
     if (b == NULL || r_PO_A_m == NULL || out == NULL) return AMIGO_ERR_NULL;
     if (!amigo_v3_isfinite(r_PO_A_m)) return AMIGO_ERR_NONFINITE;
+    if (b->n_faces == 0) return AMIGO_ERR_STATE;
     uint32_t stack[AMIGO_BVH_STACK];
     double stack_d2[AMIGO_BVH_STACK];
     int sp = 0;
@@ -505,6 +580,7 @@ static inline int ray_tri(const bvh_tri *tr, const double o[3], const double d[3
 static amigo_status ray_check(const amigo_bvh *b, const double o[3], const double d[3], double t_max, const void *o1)
 {
     if (b == NULL || o == NULL || d == NULL || o1 == NULL) return AMIGO_ERR_NULL;
+    if (b->n_faces == 0) return AMIGO_ERR_STATE;
     if (!amigo_v3_isfinite(o) || !amigo_v3_isfinite(d) || isnan(t_max)) return AMIGO_ERR_NONFINITE;
     if (amigo_v3_dot(d, d) == 0.0 || t_max < 0.0) return AMIGO_ERR_RANGE;
     return AMIGO_OK;

@@ -283,6 +283,83 @@ START_TEST(negative_statuses)
 }
 END_TEST
 
+/* amigo_bvh_create_capacity + amigo_bvh_build: the in-place build is the tree amigo_bvh_create() builds
+ * (same structure, and the same closest-point results: the same arithmetic on the same inputs, so they
+ * are compared for identity, as a determinism test does); a rebuild over another mesh in the same tree
+ * equals a fresh tree of that mesh; a refused build keeps the previous tree. */
+START_TEST(capacity_build_equals_create)
+{
+    amigo_shape big, small;
+    ck_assert_int_eq(body_mesh_icosphere(&big, 100.0, 3, 0.2), 0);
+    ck_assert_int_eq(body_mesh_icosphere(&small, 10.0, 2, 0.1), 0);
+    amigo_bvh *cap = NULL, *ref_big = NULL, *ref_small = NULL;
+    ck_assert_int_eq(amigo_bvh_create_capacity(big.n_faces, big.n_vertices, &cap), AMIGO_OK);
+    ck_assert_uint_eq(amigo_bvh_n_faces(cap), 0);
+    double p0[3] = {1, 2, 3}, lo[3], hi[3], dir[3] = {1, 0, 0};
+    amigo_bvh_closest_result r0, r1;
+    int hit = 0;
+    size_t nh = 0;
+    /* empty until the first build */
+    ck_assert_int_eq(amigo_bvh_closest(cap, p0, &r0), AMIGO_ERR_STATE);
+    ck_assert_int_eq(amigo_bvh_bounds(cap, lo, hi), AMIGO_ERR_STATE);
+    ck_assert_int_eq(amigo_bvh_raycast(cap, p0, dir, 1.0, &hit, NULL, NULL), AMIGO_ERR_STATE);
+    ck_assert_int_eq(amigo_bvh_raycount(cap, p0, dir, 1.0, &nh), AMIGO_ERR_STATE);
+    ck_assert_int_eq(amigo_bvh_create(&big, &ref_big), AMIGO_OK);
+    ck_assert_int_eq(amigo_bvh_create(&small, &ref_small), AMIGO_OK);
+    const amigo_shape *meshes[3] = {&big, &small, &big};
+    const amigo_bvh *refs[3] = {ref_big, ref_small, ref_big};
+    uint64_t st = 99;
+    for (int m = 0; m < 3; ++m) {
+        ck_assert_int_eq(amigo_bvh_build(cap, meshes[m]), AMIGO_OK);
+        ck_assert_uint_eq(amigo_bvh_n_faces(cap), amigo_bvh_n_faces(refs[m]));
+        ck_assert_uint_eq(amigo_bvh_n_nodes(cap), amigo_bvh_n_nodes(refs[m]));
+        ck_assert_int_eq(amigo_bvh_depth(cap), amigo_bvh_depth(refs[m]));
+        for (int i = 0; i < 300; ++i) {
+            double q[3];
+            for (int k = 0; k < 3; ++k) q[k] = 260.0 * (body_rand(&st) - 0.5) * (m == 1 ? 0.1 : 1.0);
+            ck_assert_int_eq(amigo_bvh_closest(cap, q, &r0), AMIGO_OK);
+            ck_assert_int_eq(amigo_bvh_closest(refs[m], q, &r1), AMIGO_OK);
+            ck_assert_uint_eq(r0.face, r1.face);
+            ck_assert_int_eq((int)r0.feature, (int)r1.feature);
+            ck_assert(r0.dist_m == r1.dist_m);
+            for (int k = 0; k < 3; ++k) {
+                ck_assert(r0.p_PO_A_m[k] == r1.p_PO_A_m[k]);
+                ck_assert(r0.pseudo_normal_A[k] == r1.pseudo_normal_A[k]);
+            }
+        }
+    }
+    /* refused builds keep the tree (here: big) */
+    amigo_shape bad = small;
+    uint32_t faces_bad[3] = {0, 1, (uint32_t)small.n_vertices};
+    bad.n_faces = 1;
+    bad.faces = faces_bad;
+    ck_assert_int_eq(amigo_bvh_build(cap, &bad), AMIGO_ERR_MESH);
+    amigo_shape huge;
+    ck_assert_int_eq(body_mesh_icosphere(&huge, 100.0, 4, 0.2), 0);
+    ck_assert_int_eq(amigo_bvh_build(cap, &huge), AMIGO_ERR_CAPACITY);
+    ck_assert_uint_eq(amigo_bvh_n_faces(cap), big.n_faces);
+    ck_assert_int_eq(amigo_bvh_closest(cap, p0, &r0), AMIGO_OK);
+    ck_assert_int_eq(amigo_bvh_closest(ref_big, p0, &r1), AMIGO_OK);
+    ck_assert(r0.dist_m == r1.dist_m);
+    /* negative statuses */
+    amigo_bvh *x = NULL;
+    ck_assert_int_eq(amigo_bvh_create_capacity(10, 10, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_bvh_create_capacity(0, 10, &x), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_bvh_create_capacity(10, 2, &x), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_bvh_create_capacity((size_t)UINT32_MAX, 10, &x), AMIGO_ERR_RANGE);
+    ck_assert_ptr_null(x);
+    ck_assert_int_eq(amigo_bvh_build(NULL, &big), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_bvh_build(cap, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_bvh_build(ref_big, &big), AMIGO_ERR_STATE); /* not a capacity tree */
+    amigo_bvh_destroy(cap);
+    amigo_bvh_destroy(ref_big);
+    amigo_bvh_destroy(ref_small);
+    body_mesh_free(&big);
+    body_mesh_free(&small);
+    body_mesh_free(&huge);
+}
+END_TEST
+
 int main(void)
 {
     Suite *su = suite_create("bvh");
@@ -293,6 +370,7 @@ int main(void)
     tcase_add_test(tc, closest_on_box_closed_form);
     tcase_add_test(tc, raycast_matches_brute_force);
     tcase_add_test(tc, negative_statuses);
+    tcase_add_test(tc, capacity_build_equals_create);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
     srunner_run_all(sr, CK_NORMAL);
