@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 /** Capacity of a route (sites). */
-#define AMIGO_HOPEXEC_MAX_SITES 64
+#define AMIGO_HOPEXEC_MAX_SITES 80
 /** Capacity of the landing-error list. */
 #define AMIGO_HOPEXEC_MAX_HOPS 64
 
@@ -84,6 +84,17 @@ typedef struct amigo_hopexec_params {
     int max_correction_hops;       /**< [-] correction hops per site before moving on, >= 0 */
     int upright_mode;              /**< 0 = pop-up (lift-off + braked fall), 1 = eq 47 in contact */
     double gravity_refresh_m;      /**< [m] re-anchoring distance of the executive's own field cache, >= 0 */
+    double hover_height_m;         /**< [m] stage-0 braking ends this high above the rest height, >= 0
+                                        (default 10 m: the attitude turns upright while the robot falls) */
+    double replan_near_s;          /**< [s] ORIENT re-plan period once the attitude error is below twice the
+                                        orient tolerance (30 s before), > 0; default 30 s (2 s lets a
+                                        converged attitude follow the rising pop-up's prediction) */
+    int aim_at_hover;              /**< [-] 1 = the ballistic arc aims at the hover point over the site
+                                        along the local vertical (the braking stops the robot there; in
+                                        the ideal-attitude plant of test_hopexec this takes the landing
+                                        error from ~6 m to < 2.5 m), 0 = at the rest point (default: with
+                                        the full contact dynamics and the ASMC the default swarm reaches
+                                        12/12 sites this way and only 5/12 with 1 as tuned today - open) */
 } amigo_hopexec_params;
 
 /** What the robot senses at the start of a step (SI, frames as named). */
@@ -154,7 +165,7 @@ typedef struct amigo_hopexec amigo_hopexec;
 
 /** Defaults (the batch runner's scenario defaults, amigo_swarm scenario.h): sequencer/upright defaults,
  *  dt 0.5 s, max hop 80 m, cone 0.7 rad, escape fraction 0.7, tof factor 2, pop-up apex 300 s, site
- *  tolerance 5 m, 2 corrections, pop-up up-righting, refresh 0.5 m; h_rest_m and a_T_mps2 must be set
+ *  tolerance 5 m, 2 corrections, pop-up up-righting, refresh 0.5 m, hover 10 m (arc aimed at the rest point), ORIENT re-plan every 30 s; h_rest_m and a_T_mps2 must be set
  *  by the caller (0 here: invalid). */
 amigo_hopexec_params amigo_hopexec_params_default(void);
 

@@ -68,6 +68,7 @@
 #include "amigo_dynamics/polygrav.h"
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/status.h"
+#include "amigo_gnc/hopexec.h"
 #include "amigo_swarm/scenario.h"
 
 #ifdef __cplusplus
@@ -220,18 +221,8 @@ amigo_status amigo_mission_tracking_figures(const amigo_mission *m, double *rms_
 amigo_status amigo_mission_link_figures(const amigo_mission *m, double *max_bytes_per_s_per_robot,
                                         unsigned long *lost_commands);
 
-/** Result of the burn re-targeting. */
-typedef struct amigo_mission_burn_plan {
-    double burn_dir_A[3];   /**< [-] unit thrust direction, asteroid_fixed */
-    double burn_s;          /**< [s] burn duration at full thrust */
-    double dv_A_mps[3];     /**< [m/s] burn vector a_T burn_s burn_dir */
-    double tof_s;           /**< [s] coast time after the burn */
-    double landing_A_m[3];  /**< [m] predicted CoM position at burn_s + tof_s */
-    double landing_v_A_mps[3]; /**< [m/s] predicted velocity relative to A there */
-    double miss_m;          /**< [m] |landing - aim| of the last propagation */
-    double speed_ratio;     /**< [-] burn-end speed / sqrt(2 U) at the start */
-    int iterations;         /**< [-] Newton iterations */
-} amigo_mission_burn_plan;
+/** Result of the burn re-targeting (the executive's, amigo_gnc hopexec.h). */
+typedef amigo_hopexec_burn_plan amigo_mission_burn_plan;
 
 /**
  * Burn re-targeting (see the file comment): from the state (r0, v0) find the burn vector w (constant
