@@ -21,9 +21,12 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # Script tests of bag playback (test/bag_fixture.sh: a bennu_single_hop batch run -> run2bag.py -> run.bag,
-# a private roscore on a free port): the live listener's report = report.py --from-bag = the batch summary.
+# a private roscore on a free port): the live listener's report = report.py --from-bag = the batch summary;
+# rviz (rviz/amigo.rviz) under Xvfb connected to the player, screenshot; rostopic echo/hz = docs/ros_api.md.
 if(CATKIN_ENABLE_TESTING)
-  add_test(NAME amigo_bag_listener
-           COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/bag_listener.sh ${CMAKE_BINARY_DIR})
-  set_tests_properties(amigo_bag_listener PROPERTIES TIMEOUT 180)
+  foreach(_t bag_listener rviz_playback bag_topics)
+    add_test(NAME amigo_${_t}
+             COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/${_t}.sh ${CMAKE_BINARY_DIR})
+    set_tests_properties(amigo_${_t} PROPERTIES TIMEOUT 180)
+  endforeach()
 endif()

@@ -2,11 +2,12 @@
 # test/bag_listener.sh, test/bag_topics.sh. Provides
 #   ROOT, TMP (removed on exit), SCEN (scenarios/bennu_single_hop.yaml), RUN ($TMP/run: a batch run of
 #   SCEN and its run.bag from tools/run2bag.py), bag_make, master_start (a private roscore on a free
-#   port, /use_sim_time true), bg PID (kill PID on exit), fail MSG, check OK_EXPR MSG (counts).
+#   port, /use_sim_time true), bag_play / bag_play_bg RATE, bg PID (kill PID on exit), fail MSG,
+#   check OK_EXPR MSG (counts). amigo_sim: $AMIGO_SIM, else BUILD_DIR/bin, else the repo's builds.
 # Usage in a test: BUILD=${1:-}; source "$(dirname "$0")/bag_fixture.sh"; bag_make; master_start
-# Nothing from outside the test's own temporary directory is used (the bag is made here each time).
+# The bag is made here each time in the test's own temporary directory (no file of another run is used).
 set -euo pipefail
-HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+HERE="$(cd "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")" && pwd)"   # the repo's test/ (through symlinks)
 ROOT="$(cd "$HERE/.." && pwd -P)"
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"   # Debian's python3 (rospy, rosbag, catkin_pkg)
 export ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
@@ -40,7 +41,7 @@ elapsed() { python3 -c "import time,sys; print('%.1f' % (time.time() - float(sys
 
 bag_make() {
   local sim="" p
-  for p in "$BUILD/bin/amigo_sim" "$BUILD"/../devel/lib/amigo_*/amigo_sim "$ROOT/catkin_ws/build/bin/amigo_sim" "$ROOT/build/mission/bin/amigo_sim"; do
+  for p in "${AMIGO_SIM:-}" "$BUILD/bin/amigo_sim" "$BUILD"/../devel/lib/amigo_*/amigo_sim "$ROOT/catkin_ws/build/bin/amigo_sim" "$ROOT/build/mission/bin/amigo_sim"; do
     [ -x "$p" ] && { sim="$p"; break; }
   done
   [ -n "$sim" ] || fail "amigo_sim not found (build dir $BUILD)"
@@ -64,7 +65,14 @@ master_start() {
 
 # rosbag play of the test bag: fast (-r RATE), its /clock, 2 s after advertising for subscribers to connect
 # (and a large publisher queue: a fast replay must not drop messages)
-bag_play() { # bag_play RATE [extra rosbag play args]
+bag_play() { # bag_play RATE [extra rosbag play args]: in the foreground
   local rate="$1"; shift
   rosbag play --clock -d 2 --queue 10000 -r "$rate" -q "$@" "$RUN/run.bag" >"$TMP/play.log" 2>&1
 }
+bag_play_bg() { # bag_play_bg RATE [extra args]: in the background, its pid in PLAY_PID (killed on exit)
+  local rate="$1"; shift
+  rosbag play --clock -d 2 --queue 10000 -r "$rate" -q "$@" "$RUN/run.bag" >"$TMP/play.log" 2>&1 &
+  PLAY_PID=$!
+  bg "$PLAY_PID"
+}
+

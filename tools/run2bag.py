@@ -236,8 +236,15 @@ def main():
     # finished sites per robot (route index of the current target) and the plans, from events.log
     done_at = {r["name"]: [] for r in robots}
     plans = {r["name"]: [] for r in robots}   # (t, target, lift-off s, burn s, coast s)
+    up_at = {}                                # robot -> times of the transitions into UPRIGHT
     ev = os.path.join(rd, "events.log")
     if os.path.isfile(ev):
+        up_at = {r["name"]: [] for r in robots}
+        rx_up = re.compile(r"^([-+0-9.eE]+) (\S+) \w+ -> upright \(")
+        for line in open(ev):
+            m = rx_up.match(line)
+            if m and m.group(2) in up_at:
+                up_at[m.group(2)].append(float(m.group(1)))
         rx = re.compile(r"^([-+0-9.eE]+) (\S+) site \d+ (reached|missed)")
         for line in open(ev):
             m = rx.match(line)
@@ -300,12 +307,17 @@ def main():
                 last_t = row["t_s"]
         sel.append(keep)
 
-    # entries into UPRIGHT up to each row (the batch runner's uprighting_events)
+    # entries into UPRIGHT up to each row (the batch runner's uprighting_events): the `X -> upright (...)`
+    # transitions of events.log (a retry is upright -> upright, invisible in the CSV's mode column); the
+    # CSV's mode changes only without an events.log
     up_count = []
     for ns, sname, rows in data:
         c, n_up = [], 0
+        ev_t = up_at.get(sname)
         for j, row in enumerate(rows):
-            if j > 0 and row["mode"] == "upright" and rows[j - 1]["mode"] != "upright":
+            if ev_t is not None:
+                n_up = sum(1 for te in ev_t if te <= row["t_s"] + 1e-9)
+            elif j > 0 and row["mode"] == "upright" and rows[j - 1]["mode"] != "upright":
                 n_up += 1
             c.append(n_up)
         up_count.append(c)
