@@ -18,7 +18,12 @@ function(amigo_core_options target)
   target_compile_definitions(${target} PRIVATE _XOPEN_SOURCE=700)
 endfunction()
 
-# One Check test program per test/unit/test_<module>.c, registered with ctest.
+# One Check test program per test/unit/test_<module>.c, registered with ctest. Test helpers are headers in
+# test/unit/support/ (the GLOB is not recursive and takes only test_*.c, so they are never test programs); each
+# test program has its package's support/ and amigo_dynamics' (amigo_check.h, shared by every package) on its
+# include path.
+set(AMIGO_TEST_SUPPORT_DIR "${CMAKE_CURRENT_LIST_DIR}/../test/unit/support" CACHE INTERNAL
+    "amigo_dynamics/test/unit/support: test helpers shared by the unit tests of every package")
 function(amigo_add_unit_tests pkg core dir)
   file(GLOB _tests CONFIGURE_DEPENDS "${dir}/test_*.c")
   # test_urdf_*.c link the urdfdom adapter amigo_urdf: registered by amigo_dynamics/cmake/urdf.cmake
@@ -28,6 +33,7 @@ function(amigo_add_unit_tests pkg core dir)
     add_executable(${pkg}_${_name} "${_t}")
     amigo_core_options(${pkg}_${_name})
     target_link_libraries(${pkg}_${_name} PRIVATE ${core} PkgConfig::AMIGO_CHECK)
+    target_include_directories(${pkg}_${_name} PRIVATE "${dir}/support" "${AMIGO_TEST_SUPPORT_DIR}")
     add_test(NAME ${pkg}_${_name} COMMAND ${pkg}_${_name})
     set_tests_properties(${pkg}_${_name} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=300" LABELS core)
   endforeach()

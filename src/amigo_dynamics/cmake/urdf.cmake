@@ -25,6 +25,7 @@ if(EXISTS "${_amigo_urdf_test}")
   add_executable(amigo_dynamics_test_urdf_model "${_amigo_urdf_test}")
   amigo_core_options(amigo_dynamics_test_urdf_model)
   target_link_libraries(amigo_dynamics_test_urdf_model PRIVATE amigo_urdf PkgConfig::AMIGO_CHECK)
+  target_include_directories(amigo_dynamics_test_urdf_model PRIVATE "${AMIGO_TEST_SUPPORT_DIR}")
   target_compile_definitions(amigo_dynamics_test_urdf_model PRIVATE
     AMIGO_URDF_FILE="${AMIGO_REPO_ROOT}/urdf/amigo.urdf"
     AMIGO_URDF_GEN="${AMIGO_REPO_ROOT}/urdf/gen_urdf.py")

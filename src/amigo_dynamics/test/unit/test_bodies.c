@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/polygrav.h"
 #include "amigo_dynamics/vec.h"
@@ -138,9 +139,5 @@ int main(void)
     tcase_add_test(tc, itokawa_surface_gravity_range);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

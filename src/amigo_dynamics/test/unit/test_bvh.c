@@ -10,9 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/vec.h"
-#include "body_meshes.h"
+#include "body_fixtures.h"
 #include "brute_force.h"
 
 #define TOL_ABS 1e-12
@@ -31,10 +32,8 @@ static int close_enough(double x, double ref) { return fabs(x - ref) <= TOL_REL 
 START_TEST(build_and_structure)
 {
     amigo_shape s;
-    ck_assert_int_eq(body_mesh_icosphere(&s, 100.0, 4, 0.2), 0);
+    amigo_bvh *b = body_bvh_icosphere(&s, 100.0, 4, 0.2);
     ck_assert_uint_eq(s.n_faces, 5120);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
     ck_assert_uint_eq(amigo_bvh_n_faces(b), 5120);
     ck_assert_uint_le(amigo_bvh_n_nodes(b), 2 * 5120 - 1);
     ck_assert_uint_ge(amigo_bvh_n_nodes(b), 2 * (5120 / AMIGO_BVH_LEAF_MAX) - 1);
@@ -62,17 +61,14 @@ START_TEST(build_and_structure)
         ck_assert(amigo_v3_dot(c, n) > 0.0);
     }
     ck_assert_int_eq(amigo_bvh_face(b, 0, NULL, NULL), AMIGO_OK);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
 START_TEST(closest_matches_brute_force)
 {
     amigo_shape s;
-    ck_assert_int_eq(body_mesh_icosphere(&s, 50.0, 3, 0.25), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_icosphere(&s, 50.0, 3, 0.25);
     uint64_t st = 12345;
     int n_face = 0, n_edge = 0, n_vert = 0;
     for (int i = 0; i < 3000; ++i) {
@@ -107,8 +103,7 @@ START_TEST(closest_matches_brute_force)
     ck_assert_int_gt(n_face, 100);
     ck_assert_int_gt(n_edge, 100);
     ck_assert_int_gt(n_vert, 30);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -116,9 +111,7 @@ START_TEST(closest_on_box_closed_form)
 {
     amigo_shape s;
     const double lo[3] = {-1.0, -2.0, -3.0}, hi[3] = {1.0, 2.0, 3.0};
-    ck_assert_int_eq(body_mesh_box(&s, lo, hi), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_box(&s, lo, hi);
     /* corner region */
     double p[3] = {2.0, 3.0, 4.0};
     amigo_bvh_closest_result c;
@@ -140,17 +133,14 @@ START_TEST(closest_on_box_closed_form)
     ck_assert_int_eq(amigo_bvh_closest(b, r, &c), AMIGO_OK);
     ck_assert(close_enough(c.dist_m, 0.3));
     ck_assert(close_enough(c.pseudo_normal_A[0], 1.0));
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
 START_TEST(raycast_matches_brute_force)
 {
     amigo_shape s;
-    ck_assert_int_eq(body_mesh_icosphere(&s, 50.0, 3, 0.25), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_icosphere(&s, 50.0, 3, 0.25);
     uint64_t st = 987;
     int n_hit = 0, n_miss = 0;
     for (int i = 0; i < 2000; ++i) {
@@ -196,8 +186,7 @@ START_TEST(raycast_matches_brute_force)
     int hit = 0;
     ck_assert_int_eq(amigo_bvh_raycast(b, o, d, INFINITY, &hit, NULL, NULL), AMIGO_OK);
     ck_assert_int_eq(hit, 1);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -278,8 +267,7 @@ START_TEST(negative_statuses)
     ck_assert_uint_eq(amigo_bvh_n_nodes(NULL), 0);
     ck_assert_int_eq(amigo_bvh_depth(NULL), 0);
     amigo_bvh_destroy(NULL);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -372,9 +360,5 @@ int main(void)
     tcase_add_test(tc, negative_statuses);
     tcase_add_test(tc, capacity_build_equals_create);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

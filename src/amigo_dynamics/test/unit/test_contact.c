@@ -14,18 +14,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/contact.h"
 #include "amigo_dynamics/vec.h"
-#include "body_meshes.h"
-
-static amigo_bvh *flat_patch(amigo_shape *s)
-{
-    const double lo[3] = {-50.0, -50.0, -10.0}, hi[3] = {50.0, 50.0, 0.0};
-    ck_assert_int_eq(body_mesh_box(s, lo, hi), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(s, &b), AMIGO_OK);
-    return b;
-}
+#include "body_fixtures.h"
 
 static amigo_contact_pose pose_at(double x, double y, double z)
 {
@@ -123,7 +115,7 @@ static double bounce(const amigo_contact_params *p, const amigo_bvh *b, double m
 START_TEST(sphere_bounce_matches_restitution)
 {
     amigo_shape s;
-    amigo_bvh *b = flat_patch(&s);
+    amigo_bvh *b = body_bvh_flat_patch(&s);
     amigo_contact_params p = amigo_contact_params_default();
     const double m = 1.0654585351138;
     const double Cs[3] = {0.0, 8.5, 20.0};
@@ -137,15 +129,14 @@ START_TEST(sphere_bounce_matches_restitution)
         double e2 = bounce(&p, b, m, 0.02, 1e-5);
         ck_assert_msg(fabs(e2 - e_ref) <= 1e-3 * e_ref, "C=%g e=%.6f ref %.6f", Cs[i], e2, e_ref);
     }
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
 START_TEST(static_forces)
 {
     amigo_shape s;
-    amigo_bvh *b = flat_patch(&s);
+    amigo_bvh *b = body_bvh_flat_patch(&s);
     amigo_contact_params p = amigo_contact_params_default();
     amigo_contact_shape g;
     memset(&g, 0, sizeof g);
@@ -239,8 +230,7 @@ START_TEST(static_forces)
     ck_assert(isinf(o.depth_m[AMIGO_CONTACT_SPHERE])); /* unused slot */
     pose = pose_at(0.0, 0.0, 0.1 + 1e-6);
     ck_assert_int_eq(amigo_contact_eval(&p, &g1, b, &pose, (const double(*)[3])st, &o), AMIGO_OK);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -249,9 +239,7 @@ START_TEST(sphere_on_edge_normal)
     /* a sphere next to a box's top edge is pushed away from the edge line, not along a face normal */
     amigo_shape s;
     const double lo[3] = {-1.0, -1.0, -1.0}, hi[3] = {1.0, 1.0, 0.0};
-    ck_assert_int_eq(body_mesh_box(&s, lo, hi), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_box(&s, lo, hi);
     amigo_contact_params p = amigo_contact_params_default();
     amigo_contact_shape g;
     memset(&g, 0, sizeof g);
@@ -266,15 +254,14 @@ START_TEST(sphere_on_edge_normal)
     ck_assert_double_eq_tol(o.n_A[AMIGO_CONTACT_SPHERE][0], 1.0 / sqrt(2.0), 1e-12);
     ck_assert_double_eq_tol(o.n_A[AMIGO_CONTACT_SPHERE][2], 1.0 / sqrt(2.0), 1e-12);
     ck_assert_double_eq_tol(o.F_A_n[0], o.F_A_n[2], 1e-12);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
 START_TEST(negative_statuses)
 {
     amigo_shape s;
-    amigo_bvh *b = flat_patch(&s);
+    amigo_bvh *b = body_bvh_flat_patch(&s);
     amigo_contact_params p = amigo_contact_params_default();
     ck_assert_int_eq(amigo_contact_params_validate(NULL), AMIGO_ERR_NULL);
     double *fields[8] = {&p.K_cube_npm, &p.C_cube_nspm, &p.K_sphere_npm, &p.C_sphere_nspm,
@@ -342,8 +329,7 @@ START_TEST(negative_statuses)
     ck_assert_int_eq(amigo_contact_project(NULL, &o, st), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_contact_project(&p, NULL, st), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_contact_project(&p, &o, NULL), AMIGO_ERR_NULL);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -358,9 +344,5 @@ int main(void)
     tcase_add_test(tc, sphere_on_edge_normal);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

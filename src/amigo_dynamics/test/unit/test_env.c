@@ -28,6 +28,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/env.h"
 #include "amigo_dynamics/polygrav.h"
 #include "amigo_dynamics/shape.h"
@@ -541,9 +542,5 @@ int main(void)
     tcase_add_test(tc, sun_direction_rotates);
     tcase_add_test(tc, negatives);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

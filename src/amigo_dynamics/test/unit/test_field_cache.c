@@ -33,6 +33,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/field_cache.h"
 #include "amigo_dynamics/polygrav.h"
@@ -479,9 +480,5 @@ int main(void)
     tcase_add_test(tc, determinism_and_const_view);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/integrator.h"
 #include "amigo_dynamics/vec.h"
 
@@ -466,9 +467,5 @@ int main(void)
     tcase_add_test(tc, params_validate_negatives);
     tcase_add_test(tc, create_reset_advance_negatives);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

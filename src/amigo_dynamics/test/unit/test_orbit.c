@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/env.h"
 #include "amigo_dynamics/orbit.h"
 #include "amigo_dynamics/bodies.h"
@@ -701,9 +702,5 @@ int main(void)
     tcase_add_test(tc, impact_on_eros_mesh);
     tcase_add_test(tc, negatives);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

@@ -24,11 +24,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/integrator.h"
 #include "amigo_dynamics/planar.h"
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
-#include "body_meshes.h"
 #include "robot_sim.h"
 
 typedef struct pctx {
@@ -194,30 +194,15 @@ START_TEST(rest_on_flat_ground)
 END_TEST
 
 /* ---- 3D robot vs planar RIGID on a flat patch ---- */
-static amigo_status const_field(const void *ctx, const double r[3], amigo_field_sample *out)
-{
-    const double *g = ctx;
-    memset(out, 0, sizeof *out);
-    amigo_v3_copy(out->g_A_mps2, g);
-    out->U_m2ps2 = amigo_v3_dot(g, r);
-    return AMIGO_OK;
-}
 START_TEST(contact_3d_matches_planar_tip_over)
 {
     amigo_shape sh;
-    const double lo[3] = {-50.0, -50.0, -10.0}, hi[3] = {50.0, 50.0, 0.0};
-    ck_assert_int_eq(body_mesh_box(&sh, lo, hi), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&sh, &b), AMIGO_OK);
     robot_sim r;
-    r.p = amigo_robot_params_default();
+    robot_sim_on_flat_patch(&r, &sh);
     r.p.contact.mu = 0.0;
-    memset(&r.w, 0, sizeof r.w);
-    r.w.terrain = b;
     double g[3] = {0.0, 0.0, -1e-4};
-    r.w.gravity.eval = const_field;
+    r.w.gravity.eval = robot_sim_const_field;
     r.w.gravity.ctx = g;
-    r.u = amigo_robot_input_zero();
     const double phi0 = 35.0 * AMIGO_PI / 180.0;
     double y3[AMIGO_ROBOT_NY];
     memset(y3, 0, sizeof y3);
@@ -286,8 +271,7 @@ START_TEST(contact_3d_matches_planar_tip_over)
     ck_assert(tilt_end * 180.0 / AMIGO_PI > 38.0);
     amigo_ode_destroy(o3);
     amigo_ode_destroy(o2);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&sh);
+    body_bvh_free((amigo_bvh *)r.w.terrain, &sh);
 }
 END_TEST
 
@@ -296,12 +280,8 @@ START_TEST(negative_statuses)
     amigo_planar_params p = amigo_planar_params_default();
     ck_assert_int_eq(amigo_planar_params_validate(&p), AMIGO_OK);
     ck_assert_int_eq(amigo_planar_params_validate(NULL), AMIGO_ERR_NULL);
-#define BAD(stmt)                                                           \
-    do {                                                                    \
-        amigo_planar_params q = amigo_planar_params_default();              \
-        stmt;                                                               \
-        ck_assert_int_eq(amigo_planar_params_validate(&q), AMIGO_ERR_PARAM); \
-    } while (0)
+#define BAD(stmt) \
+    AMIGO_CHECK_PARAM_REFUSED(amigo_planar_params, amigo_planar_params_default, amigo_planar_params_validate, stmt)
     BAD(q.mass_kg = 0.0);
     BAD(q.J_kgm2 = NAN);
     BAD(q.g_mps2 = -1.0);
@@ -346,9 +326,5 @@ int main(void)
     tcase_add_test(tc, contact_3d_matches_planar_tip_over);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

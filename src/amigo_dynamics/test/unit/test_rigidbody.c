@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/integrator.h"
 #include "amigo_dynamics/rigidbody.h"
 #include "amigo_dynamics/vec.h"
@@ -244,9 +245,5 @@ int main(void)
     tcase_add_test(tc, wheel_spinup_closed_form);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

@@ -32,6 +32,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/integrator.h"
 #include "amigo_dynamics/polygrav.h"
@@ -39,18 +40,9 @@
 #include "amigo_dynamics/rigidbody.h"
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
-#include "body_meshes.h"
 #include "robot_sim.h"
 
 /* ---- fields ---- */
-static amigo_status const_field(const void *ctx, const double r[3], amigo_field_sample *out)
-{
-    const double *g = ctx;
-    memset(out, 0, sizeof *out);
-    amigo_v3_copy(out->g_A_mps2, g);
-    out->U_m2ps2 = amigo_v3_dot(g, r);
-    return AMIGO_OK;
-}
 static amigo_status pm_field(const void *ctx, const double r[3], amigo_field_sample *out)
 {
     double mu = *(const double *)ctx, rn = amigo_v3_norm(r), r3 = rn * rn * rn, r5 = r3 * rn * rn;
@@ -246,23 +238,11 @@ START_TEST(thrust_force_torque_and_propellant)
 }
 END_TEST
 
-static amigo_bvh *flat_patch(amigo_shape *s)
-{
-    const double lo[3] = {-50.0, -50.0, -10.0}, hi[3] = {50.0, 50.0, 0.0};
-    ck_assert_int_eq(body_mesh_box(s, lo, hi), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(s, &b), AMIGO_OK);
-    return b;
-}
-
 START_TEST(cube_landing_restitution)
 {
     amigo_shape sh;
     sim s;
-    s.p = amigo_robot_params_default();
-    memset(&s.w, 0, sizeof s.w);
-    s.w.terrain = flat_patch(&sh);
-    s.u = amigo_robot_input_zero();
+    robot_sim_on_flat_patch(&s, &sh);
     const double zb = 0.0376290517099 + 0.05; /* CoM height above the cube's bottom face */
     double y[AMIGO_ROBOT_NY];
     double q0[4] = {0, 0, 0, 1};
@@ -291,8 +271,7 @@ START_TEST(cube_landing_restitution)
     ck_assert(tilt_deg(y) < 1e-9);
     ck_assert(fabs(y[AMIGO_ROBOT_Y_R] - 1.0) < 1e-12);
     amigo_ode_destroy(o);
-    amigo_bvh_destroy((amigo_bvh *)s.w.terrain);
-    body_mesh_free(&sh);
+    body_bvh_free((amigo_bvh *)s.w.terrain, &sh);
 }
 END_TEST
 
@@ -301,15 +280,12 @@ static void slope_run(double slope_deg, double mu, double g0, double t_mid, doub
 {
     amigo_shape sh;
     sim s;
-    s.p = amigo_robot_params_default();
+    robot_sim_on_flat_patch(&s, &sh);
     s.p.contact.mu = mu;
-    memset(&s.w, 0, sizeof s.w);
-    s.w.terrain = flat_patch(&sh);
     double a = slope_deg * AMIGO_PI / 180.0;
     double g[3] = {g0 * sin(a), 0.0, -g0 * cos(a)};
-    s.w.gravity.eval = const_field;
+    s.w.gravity.eval = robot_sim_const_field;
     s.w.gravity.ctx = g;
-    s.u = amigo_robot_input_zero();
     const double zb = 0.0376290517099 + 0.05;
     double q0[4] = {0, 0, 0, 1};
     /* start at the static sinkage under the normal load: m g cos a / (4 K) */
@@ -321,8 +297,7 @@ static void slope_run(double slope_deg, double mu, double g0, double t_mid, doub
     memcpy(y_mid, y, AMIGO_ROBOT_NY * sizeof(double));
     advance(o, t_end, y);
     amigo_ode_destroy(o);
-    amigo_bvh_destroy((amigo_bvh *)s.w.terrain);
-    body_mesh_free(&sh);
+    body_bvh_free((amigo_bvh *)s.w.terrain, &sh);
 }
 
 static void landing(double tilt0_deg, double t_end, double *y_end, amigo_robot_output *d_end);
@@ -332,10 +307,7 @@ START_TEST(cube_landing_with_cvode)
 {
     amigo_shape sh;
     sim s;
-    s.p = amigo_robot_params_default();
-    memset(&s.w, 0, sizeof s.w);
-    s.w.terrain = flat_patch(&sh);
-    s.u = amigo_robot_input_zero();
+    robot_sim_on_flat_patch(&s, &sh);
     const double zb = 0.0376290517099 + 0.05;
     double e_ref;
     ck_assert_int_eq(amigo_contact_restitution(s.p.contact.K_cube_npm, s.p.contact.C_cube_nspm, s.p.mass_kg / 4.0, &e_ref),
@@ -370,8 +342,7 @@ START_TEST(cube_landing_with_cvode)
         ck_assert_msg(fabs(e - e_ref) <= 2e-3 * e_ref, "method %d: e %.6f ref %.6f", (int)methods[m], e, e_ref);
         amigo_ode_destroy(o);
     }
-    amigo_bvh_destroy((amigo_bvh *)s.w.terrain);
-    body_mesh_free(&sh);
+    body_bvh_free((amigo_bvh *)s.w.terrain, &sh);
 }
 END_TEST
 
@@ -422,13 +393,10 @@ static void landing(double tilt0_deg, double t_end, double *y_end, amigo_robot_o
 {
     amigo_shape sh;
     sim s;
-    s.p = amigo_robot_params_default();
-    memset(&s.w, 0, sizeof s.w);
-    s.w.terrain = flat_patch(&sh);
+    robot_sim_on_flat_patch(&s, &sh);
     double g[3] = {0.0, 0.0, -1e-4};
-    s.w.gravity.eval = const_field;
+    s.w.gravity.eval = robot_sim_const_field;
     s.w.gravity.ctx = g;
-    s.u = amigo_robot_input_zero();
     double a = tilt0_deg * AMIGO_PI / 180.0;
     double q0[4] = {0.0, sin(0.5 * a), 0.0, cos(0.5 * a)}; /* tilt about y */
     double y[AMIGO_ROBOT_NY];
@@ -450,8 +418,7 @@ static void landing(double tilt0_deg, double t_end, double *y_end, amigo_robot_o
     ck_assert(amigo_robot_deriv(&s.p, &s.w, &s.u, y, yd, d_end) >= 0);
     memcpy(y_end, y, sizeof y);
     amigo_ode_destroy(o);
-    amigo_bvh_destroy((amigo_bvh *)s.w.terrain);
-    body_mesh_free(&sh);
+    body_bvh_free((amigo_bvh *)s.w.terrain, &sh);
 }
 
 /* resting tilt on the side: the sphere's bottom and the cube's lower edge at the same height,
@@ -517,8 +484,7 @@ START_TEST(rest_on_itokawa)
     ck_assert_int_eq(amigo_polygrav_density_for_gm(&sh, bi->gm_m3s2, &rho), AMIGO_OK);
     amigo_polygrav *pg = NULL;
     ck_assert_int_eq(amigo_polygrav_create(&sh, rho, &pg), AMIGO_OK);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&sh, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_of(&sh);
     sim s;
     s.p = amigo_robot_params_default();
     memset(&s.w, 0, sizeof s.w);
@@ -598,12 +564,8 @@ START_TEST(negative_statuses)
     amigo_robot_params p = amigo_robot_params_default();
     ck_assert_int_eq(amigo_robot_params_validate(NULL), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_robot_params_validate(&p), AMIGO_OK);
-#define BAD(stmt)                                                                  \
-    do {                                                                           \
-        amigo_robot_params q = amigo_robot_params_default();                       \
-        stmt;                                                                      \
-        ck_assert_int_eq(amigo_robot_params_validate(&q), AMIGO_ERR_PARAM);        \
-    } while (0)
+#define BAD(stmt) \
+    AMIGO_CHECK_PARAM_REFUSED(amigo_robot_params, amigo_robot_params_default, amigo_robot_params_validate, stmt)
     BAD(q.mass_kg = 0.0);
     BAD(q.mass_kg = NAN);
     BAD(q.J_B_kgm2[1] = 0.01);            /* not symmetric */
@@ -729,9 +691,5 @@ int main(void)
     tcase_add_test(tc, rest_on_itokawa);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

@@ -21,6 +21,7 @@
 #include <dirent.h>
 #include <unistd.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/vec.h"
 
@@ -524,9 +525,5 @@ int main(void)
     tcase_add_test(tc, massprops_closed_forms);
     tcase_add_test(tc, degree2_box_closed_form);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/status.h"
 #include "amigo_dynamics/vec.h"
 
@@ -51,9 +52,5 @@ int main(void)
     tcase_add_test(tc, status_strings_are_distinct);
     tcase_add_test(tc, quaternion_rotation_matches_dcm);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

@@ -18,10 +18,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/vec.h"
-#include "body_meshes.h"
+#include "body_fixtures.h"
 #include "brute_force.h"
 
 #define TOL 1e-12
@@ -61,9 +62,7 @@ START_TEST(box_signed_distance_near_edges_and_corners)
 {
     amigo_shape s;
     const double lo[3] = {-1.0, -2.0, -0.5}, hi[3] = {3.0, 2.0, 0.5};
-    ck_assert_int_eq(body_mesh_box(&s, lo, hi), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_box(&s, lo, hi);
     uint64_t st = 42;
     for (int i = 0; i < 5000; ++i) {
         double p[3];
@@ -87,17 +86,14 @@ START_TEST(box_signed_distance_near_edges_and_corners)
         ck_assert(fabs(amigo_v3_norm(sp.n_A) - 1.0) < 1e-12);
         ck_assert_uint_lt(sp.face, 12);
     }
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
 START_TEST(bumpy_signed_distance_vs_parity)
 {
     amigo_shape s;
-    ck_assert_int_eq(body_mesh_icosphere(&s, 10.0, 3, 0.3), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_icosphere(&s, 10.0, 3, 0.3);
     uint64_t st = 7, st2 = 99;
     int n_in = 0, n_out = 0;
     for (int i = 0; i < 1500; ++i) {
@@ -121,17 +117,14 @@ START_TEST(bumpy_signed_distance_vs_parity)
     }
     ck_assert_int_gt(n_in, 300);
     ck_assert_int_gt(n_out, 300);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
 START_TEST(raycast_line_of_sight)
 {
     amigo_shape s;
-    ck_assert_int_eq(body_mesh_icosphere(&s, 1.0, 4, 0.0), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_icosphere(&s, 1.0, 4, 0.0);
     /* from (0,0,5) straight down: the first subdivision puts a vertex at (0, 0, 1), so the hit is at t = 4 */
     double o[3] = {0.0, 0.0, 5.0}, d[3] = {0.0, 0.0, -1.0};
     int hit = 0;
@@ -166,8 +159,7 @@ START_TEST(raycast_line_of_sight)
     ck_assert_int_eq(in, 1);
     ck_assert_int_eq(amigo_surface_inside(b, a, &in), AMIGO_OK);
     ck_assert_int_eq(in, 0);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -199,9 +191,7 @@ static void check_frame(const double q[4], const double n[3])
 START_TEST(surface_frame_definition)
 {
     amigo_shape s;
-    ck_assert_int_eq(body_mesh_icosphere(&s, 10.0, 2, 0.2), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_icosphere(&s, 10.0, 2, 0.2);
     uint64_t st = 5;
     for (int i = 0; i < 500; ++i) {
         double p[3];
@@ -213,12 +203,10 @@ START_TEST(surface_frame_definition)
         check_frame(q, pt.n_A);
         ck_assert_int_eq(amigo_surface_frame(b, p, q, NULL), AMIGO_OK);
     }
-    body_mesh_free(&s);
-    amigo_bvh_destroy(b);
+    body_bvh_free(b, &s);
     /* flat top of a box: normal = pole, x falls back to A's +x; the frame is the identity */
     const double lo[3] = {-5, -5, -1}, hi[3] = {5, 5, 0};
-    ck_assert_int_eq(body_mesh_box(&s, lo, hi), 0);
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    b = body_bvh_box(&s, lo, hi);
     double p[3] = {1.0, 2.0, 0.3}, q[4];
     amigo_surface_point pt;
     ck_assert_int_eq(amigo_surface_frame(b, p, q, &pt), AMIGO_OK);
@@ -233,8 +221,7 @@ START_TEST(surface_frame_definition)
     amigo_q_rotate(xs, q, ex);
     ck_assert(fabs(xs[2] - 1.0) < TOL);
     check_frame(q, pt.n_A);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -251,8 +238,7 @@ static void itokawa_case(const char *name, int n_points, uint64_t seed)
     amigo_errbuf eb = {{0}};
     amigo_status st = amigo_shape_load(path, &o, &s, &eb);
     ck_assert_msg(st >= 0, "%s: %s", path, eb.msg);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_of(&s);
     uint64_t r = seed, r2 = seed + 1;
     int n_in = 0, n_out = 0;
     for (int i = 0; i < n_points; ++i) {
@@ -290,9 +276,7 @@ START_TEST(negative_statuses)
 {
     amigo_shape s;
     const double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
-    ck_assert_int_eq(body_mesh_box(&s, lo, hi), 0);
-    amigo_bvh *b = NULL;
-    ck_assert_int_eq(amigo_bvh_create(&s, &b), AMIGO_OK);
+    amigo_bvh *b = body_bvh_box(&s, lo, hi);
     double p[3] = {0, 0, 3}, nanp[3] = {INFINITY, 0, 0}, d[3] = {0, 0, -1}, d2[3] = {0, 0, -2};
     amigo_surface_point sp;
     sp.signed_distance_m = 123.0;
@@ -331,8 +315,7 @@ START_TEST(negative_statuses)
     ck_assert_int_eq(amigo_surface_frame(b, p, NULL, NULL), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_surface_frame(b, nanp, q, NULL), AMIGO_ERR_NONFINITE);
     ck_assert(q[0] == 9 && q[3] == 9);
-    amigo_bvh_destroy(b);
-    body_mesh_free(&s);
+    body_bvh_free(b, &s);
 }
 END_TEST
 
@@ -348,9 +331,5 @@ int main(void)
     tcase_add_test(tc, itokawa_vs_brute_force);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

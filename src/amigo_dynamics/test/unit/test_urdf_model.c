@@ -26,6 +26,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
+
 #define RTOL 1e-9
 #define ATOL_M 1e-10
 
@@ -306,9 +308,5 @@ int main(void)
     tcase_add_test(tc, test_fill_robot_params);
     tcase_add_test(tc, test_fill_matches_defaults);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

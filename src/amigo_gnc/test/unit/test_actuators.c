@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "actuators_bench.h"
+#include "amigo_check.h"
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/actuators.h"
@@ -17,17 +19,6 @@
 static void near(double x, double ref, double atol)
 {
     ck_assert_msg(fabs(x - ref) <= 1e-12 * fabs(ref) + atol, "got %.17g want %.17g", x, ref);
-}
-
-static amigo_actuators_command cmd(double t, amigo_actuators_mode m, double ux, double uy, double uz)
-{
-    amigo_actuators_command c;
-    c.t_s = t;
-    c.mode = m;
-    c.u_B_nm[0] = ux;
-    c.u_B_nm[1] = uy;
-    c.u_B_nm[2] = uz;
-    return c;
 }
 
 START_TEST(params_validate_and_levels)
@@ -111,9 +102,8 @@ START_TEST(levels_give_their_torque_and_nozzles)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
     double lv[3];
-    amigo_actuators_torque_levels(&p, lv);
+    act_start(&p, &s, lv);
     const int expect_open[2][3][2] = {{{0, -1}, {1, -1}, {0, 1}}, {{4, -1}, {5, -1}, {4, 5}}};
     for (int ax = 0; ax < 2; ++ax)
         for (int k = 0; k < 3; ++k)
@@ -121,7 +111,7 @@ START_TEST(levels_give_their_torque_and_nozzles)
                 double u[2] = {0, 0};
                 u[ax] = sg * lv[k];
                 double t = (double)s.n_steps * p.valve_period_s + 100.0; /* past any min on-time latch */
-                amigo_actuators_command c = cmd(t, AMIGO_ACTUATORS_MODE_ATTITUDE, u[0], u[1], 0.0);
+                amigo_actuators_command c = act_cmd(t, AMIGO_ACTUATORS_MODE_ATTITUDE, u[0], u[1], 0.0);
                 ck_assert_int_eq(amigo_actuators_submit(&p, &s, &c), AMIGO_OK);
                 memset(s.open_s, 0, sizeof s.open_s);
                 amigo_actuators_input in = {t, 0.0};
@@ -145,12 +135,11 @@ START_TEST(hop_burn_fires_all_nozzles_and_propellant_by_isp)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
-    amigo_actuators_command c = cmd(0.0, AMIGO_ACTUATORS_MODE_HOP_BURN, 0, 0, 0);
-    ck_assert_int_eq(amigo_actuators_submit(&p, &s, &c), AMIGO_OK);
+    act_start(&p, &s, NULL);
+    const amigo_actuators_command c = act_cmd(0.0, AMIGO_ACTUATORS_MODE_HOP_BURN, 0, 0, 0);
     amigo_actuators_input in = {0.0, 0.0};
     amigo_actuators_output o;
-    ck_assert_int_eq(amigo_actuators_step(&p, &s, &in, &o), AMIGO_OK);
+    ck_assert_int_eq(act_fire(&p, &s, c, &in, &o), AMIGO_OK);
     for (int i = 0; i < 8; ++i) {
         ck_assert(o.valve_cmd[i] == 1);
         near(o.on_time_s[i], p.valve_period_s, 0.0);
@@ -163,9 +152,8 @@ START_TEST(hop_burn_fires_all_nozzles_and_propellant_by_isp)
     near(s.propellant_kg, p.propellant_kg - m_ref, 1e-18);
     /* an emptying tank: the last period is scaled, then nothing */
     p.propellant_kg = 1.5 * m_ref;
-    amigo_actuators_init(&p, &s);
-    amigo_actuators_submit(&p, &s, &c);
-    ck_assert_int_eq(amigo_actuators_step(&p, &s, &in, &o), AMIGO_OK);
+    act_start(&p, &s, NULL);
+    ck_assert_int_eq(act_fire(&p, &s, c, &in, &o), AMIGO_OK);
     ck_assert_int_eq(amigo_actuators_step(&p, &s, &in, &o), AMIGO_INFO_SATURATED);
     ck_assert(o.propellant_empty);
     near(o.propellant_used_kg, 0.5 * m_ref, 1e-20);
@@ -181,31 +169,22 @@ START_TEST(lift_mode_balanced_pairs)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
     double lv[3];
-    amigo_actuators_torque_levels(&p, lv);
+    act_start(&p, &s, lv);
     amigo_actuators_input in = {0.0, 0.0};
     amigo_actuators_output o;
     /* y at -u_max, x at 0: the 4 x nozzles (balanced) + my_inner + my_outer */
-    amigo_actuators_command c = cmd(0.0, AMIGO_ACTUATORS_MODE_LIFT, 0.0, -lv[2], 0.0);
-    ck_assert_int_eq(amigo_actuators_submit(&p, &s, &c), AMIGO_OK);
-    amigo_actuators_step(&p, &s, &in, &o);
+    act_fire(&p, &s, act_cmd(0.0, AMIGO_ACTUATORS_MODE_LIFT, 0.0, -lv[2], 0.0), &in, &o);
     const int want[8] = {1, 1, 1, 1, 0, 0, 1, 1};
     for (int i = 0; i < 8; ++i) ck_assert_int_eq(o.valve_cmd[i], want[i]);
     near(o.torque_B_nm[0], 0.0, 1e-24);
     near(o.torque_B_nm[1], -lv[2], 1e-24);
     near(o.force_B_n[2], 6 * p.thrust_n, 1e-20);
     /* both axes at 0: all 8 (the hop burn) */
-    c = cmd(0.5, AMIGO_ACTUATORS_MODE_LIFT, 0.0, 0.0, 0.0);
-    amigo_actuators_submit(&p, &s, &c);
-    in.t_s = 0.5;
-    amigo_actuators_step(&p, &s, &in, &o);
+    act_fire(&p, &s, act_cmd(0.5, AMIGO_ACTUATORS_MODE_LIFT, 0.0, 0.0, 0.0), &in, &o);
     near(o.force_B_n[2], 8 * p.thrust_n, 1e-20);
     /* both axes torqued: only the torque nozzles */
-    c = cmd(1.0, AMIGO_ACTUATORS_MODE_LIFT, lv[0], lv[1], 0.0);
-    amigo_actuators_submit(&p, &s, &c);
-    in.t_s = 1.0;
-    amigo_actuators_step(&p, &s, &in, &o);
+    act_fire(&p, &s, act_cmd(1.0, AMIGO_ACTUATORS_MODE_LIFT, lv[0], lv[1], 0.0), &in, &o);
     near(o.force_B_n[2], 2 * p.thrust_n, 1e-20);
     near(o.torque_B_nm[0], lv[0], 1e-24);
     near(o.torque_B_nm[1], lv[1], 1e-24);
@@ -216,10 +195,9 @@ START_TEST(refusal_counting_and_quantisation)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
     double lv[3];
-    amigo_actuators_torque_levels(&p, lv);
-    amigo_actuators_command good = cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[1], 0, 0);
+    act_start(&p, &s, lv);
+    amigo_actuators_command good = act_cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[1], 0, 0);
     ck_assert_int_eq(amigo_actuators_submit(&p, &s, &good), AMIGO_OK);
     amigo_actuators_command c = good;
     c.u_B_nm[0] = NAN;
@@ -248,12 +226,12 @@ START_TEST(refusal_counting_and_quantisation)
     amigo_actuators_step(&p, &s, &in, &o);
     near(o.torque_B_nm[0], lv[1], 1e-24);
     /* a torque that is not a level is quantised down by eq 8 */
-    c = cmd(0.2, AMIGO_ACTUATORS_MODE_ATTITUDE, 1.2e-6, -0.5e-6, 0.0);
+    c = act_cmd(0.2, AMIGO_ACTUATORS_MODE_ATTITUDE, 1.2e-6, -0.5e-6, 0.0);
     ck_assert_int_eq(amigo_actuators_submit(&p, &s, &c), AMIGO_INFO_CLAMPED);
     ck_assert(s.cmd.u_B_nm[0] == lv[1] && s.cmd.u_B_nm[1] == -lv[0]);
     ck_assert_int_eq(s.n_quantised, 1);
     /* exactly at u_max (within the tolerance) is accepted as the level */
-    c = cmd(0.3, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[2] * (1 + 0.5e-6), 0, 0);
+    c = act_cmd(0.3, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[2] * (1 + 0.5e-6), 0, 0);
     ck_assert_int_eq(amigo_actuators_submit(&p, &s, &c), AMIGO_OK);
     ck_assert(s.cmd.u_B_nm[0] == lv[2]);
 }
@@ -263,15 +241,14 @@ START_TEST(watchdog_turns_everything_off)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
     double lv[3];
-    amigo_actuators_torque_levels(&p, lv);
+    act_start(&p, &s, lv);
     amigo_actuators_input in = {0.0, 10.0};
     amigo_actuators_output o;
     /* no command yet: off */
     amigo_actuators_step(&p, &s, &in, &o);
     ck_assert(o.watchdog_off && o.force_B_n[2] == 0.0 && o.wheel_torque_nm == 0.0);
-    amigo_actuators_command c = cmd(1.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[2], -lv[2], 5e-5);
+    amigo_actuators_command c = act_cmd(1.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[2], -lv[2], 5e-5);
     amigo_actuators_submit(&p, &s, &c);
     in.t_s = 1.0 + p.watchdog_timeout_s; /* exactly at the timeout: still fresh */
     amigo_actuators_step(&p, &s, &in, &o);
@@ -287,8 +264,7 @@ START_TEST(watchdog_turns_everything_off)
     amigo_actuators_step(&p, &s, &in, &o); /* still off: one trip, not two */
     ck_assert_int_eq(s.n_watchdog_trips, 1);
     c.t_s = in.t_s;
-    amigo_actuators_submit(&p, &s, &c);
-    amigo_actuators_step(&p, &s, &in, &o);
+    act_fire(&p, &s, c, &in, &o);
     ck_assert(!o.watchdog_off);
     /* reset forgets the command */
     ck_assert_int_eq(amigo_actuators_reset(&p, &s), AMIGO_OK);
@@ -303,22 +279,18 @@ START_TEST(minimum_on_time_latch)
     p.valve_period_s = 0.01;
     p.min_on_time_s = 0.035;
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
     double lv[3];
-    amigo_actuators_torque_levels(&p, lv);
-    amigo_actuators_command on = cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[0], 0, 0);
-    amigo_actuators_command off = cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, 0, 0, 0);
+    act_start(&p, &s, lv);
+    amigo_actuators_command on = act_cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[0], 0, 0);
+    amigo_actuators_command off = act_cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, 0, 0, 0);
     amigo_actuators_output o;
     amigo_actuators_input in = {0.0, 0.0};
-    amigo_actuators_submit(&p, &s, &on);
-    amigo_actuators_step(&p, &s, &in, &o);
+    act_fire(&p, &s, on, &in, &o);
     near(o.on_time_s[0], 0.01, 0.0);
     double total = o.on_time_s[0];
     for (int k = 1; k < 8; ++k) {
-        in.t_s = 0.01 * k;
-        off.t_s = in.t_s;
-        amigo_actuators_submit(&p, &s, &off);
-        amigo_actuators_step(&p, &s, &in, &o);
+        off.t_s = 0.01 * k;
+        act_fire(&p, &s, off, &in, &o);
         total += o.on_time_s[0];
         if (k <= 3) ck_assert(o.valve_cmd[0] == 1); /* held open by the latch */
         else ck_assert(o.valve_cmd[0] == 0 && o.on_time_s[0] == 0.0);
@@ -332,18 +304,15 @@ START_TEST(stuck_closed_nozzle)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
     double lv[3];
-    amigo_actuators_torque_levels(&p, lv);
+    act_start(&p, &s, lv);
     ck_assert_int_eq(amigo_actuators_set_stuck_closed(&p, &s, 1, 1), AMIGO_OK); /* px_outer */
     ck_assert_int_eq(amigo_actuators_set_stuck_closed(&p, &s, 8, 1), AMIGO_ERR_RANGE);
     ck_assert_int_eq(amigo_actuators_set_stuck_closed(NULL, &s, 1, 1), AMIGO_ERR_NULL);
     ck_assert_int_eq(amigo_actuators_set_stuck_closed(&p, NULL, 1, 1), AMIGO_ERR_NULL);
-    amigo_actuators_command c = cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[2], 0, 0);
-    amigo_actuators_submit(&p, &s, &c);
     amigo_actuators_input in = {0.0, 0.0};
     amigo_actuators_output o;
-    amigo_actuators_step(&p, &s, &in, &o);
+    act_fire(&p, &s, act_cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, lv[2], 0, 0), &in, &o);
     ck_assert(o.valve_cmd[1] == 1 && o.on_time_s[1] == 0.0 && o.thrust_n[1] == 0.0);
     near(o.torque_B_nm[0], lv[0], 1e-24); /* only the inner nozzle works */
     amigo_actuators_set_stuck_closed(&p, &s, 1, 0);
@@ -356,20 +325,18 @@ START_TEST(wheel_torque_and_speed_limits)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
+    act_start(&p, &s, NULL);
     amigo_actuators_output o;
     /* body torque +u_z -> motor torque -u_z, wheel decelerates */
-    amigo_actuators_command c = cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, 0, 0, 4e-5);
-    amigo_actuators_submit(&p, &s, &c);
+    amigo_actuators_command c = act_cmd(0.0, AMIGO_ACTUATORS_MODE_ATTITUDE, 0, 0, 4e-5);
     amigo_actuators_input in = {0.0, 100.0};
-    ck_assert_int_eq(amigo_actuators_step(&p, &s, &in, &o), AMIGO_OK);
+    ck_assert_int_eq(act_fire(&p, &s, c, &in, &o), AMIGO_OK);
     near(o.wheel_torque_nm, -4e-5, 1e-20);
     near(o.wheel_speed_cmd_radps, 100.0 - 4e-5 * p.valve_period_s / p.wheel_J_kgm2, 1e-12);
     /* near the speed limit: torque reduced so the command lands on the limit */
     c.u_B_nm[2] = -p.wheel_max_torque_nm;
-    amigo_actuators_submit(&p, &s, &c);
     in.wheel_speed_radps = p.wheel_max_speed_radps - 0.5;
-    ck_assert_int_eq(amigo_actuators_step(&p, &s, &in, &o), AMIGO_INFO_SATURATED);
+    ck_assert_int_eq(act_fire(&p, &s, c, &in, &o), AMIGO_INFO_SATURATED);
     ck_assert(o.wheel_limited);
     near(o.wheel_speed_cmd_radps, p.wheel_max_speed_radps, 1e-12);
     near(o.wheel_torque_nm, 0.5 * p.wheel_J_kgm2 / p.valve_period_s, 1e-20);
@@ -378,8 +345,7 @@ START_TEST(wheel_torque_and_speed_limits)
     amigo_actuators_step(&p, &s, &in, &o);
     ck_assert(fabs(o.wheel_torque_nm) <= 1e-20 && o.wheel_speed_cmd_radps <= p.wheel_max_speed_radps);
     c.u_B_nm[2] = p.wheel_max_torque_nm;
-    amigo_actuators_submit(&p, &s, &c);
-    ck_assert_int_eq(amigo_actuators_step(&p, &s, &in, &o), AMIGO_OK);
+    ck_assert_int_eq(act_fire(&p, &s, c, &in, &o), AMIGO_OK);
     near(o.wheel_torque_nm, -p.wheel_max_torque_nm, 1e-20);
     /* random commands and speeds: never beyond the limits */
     unsigned seed = 7u;
@@ -389,9 +355,8 @@ START_TEST(wheel_torque_and_speed_limits)
         seed = seed * 1103515245u + 12345u;
         double r2 = ((seed >> 8) & 0xffff) / 32768.0 - 1.0;
         c.u_B_nm[2] = r1 * p.wheel_max_torque_nm;
-        amigo_actuators_submit(&p, &s, &c);
         in.wheel_speed_radps = r2 * p.wheel_max_speed_radps;
-        amigo_actuators_step(&p, &s, &in, &o);
+        act_fire(&p, &s, c, &in, &o);
         ck_assert(fabs(o.wheel_torque_nm) <= p.wheel_max_torque_nm);
         ck_assert(fabs(o.wheel_speed_cmd_radps) <= p.wheel_max_speed_radps * (1 + 1e-15));
     }
@@ -402,7 +367,7 @@ START_TEST(step_negative_statuses)
 {
     amigo_actuators_params p = amigo_actuators_params_default();
     amigo_actuators_state s;
-    amigo_actuators_init(&p, &s);
+    act_start(&p, &s, NULL);
     amigo_actuators_input in = {0.0, 0.0};
     amigo_actuators_output o, ref;
     memset(&o, 0x3c, sizeof o);
@@ -421,7 +386,7 @@ START_TEST(step_negative_statuses)
     amigo_actuators_params bad = p;
     bad.thrust_n = -1.0;
     ck_assert_int_eq(amigo_actuators_step(&bad, &s, &in, &o), AMIGO_ERR_PARAM);
-    amigo_actuators_command c = cmd(0.0, AMIGO_ACTUATORS_MODE_OFF, 0, 0, 0);
+    amigo_actuators_command c = act_cmd(0.0, AMIGO_ACTUATORS_MODE_OFF, 0, 0, 0);
     ck_assert_int_eq(amigo_actuators_submit(&bad, &s, &c), AMIGO_ERR_PARAM);
     ck_assert(memcmp(&o, &ref, sizeof o) == 0);
     ck_assert(memcmp(&s, &s0, sizeof s) == 0);
@@ -444,9 +409,5 @@ int main(void)
     tcase_add_test(tc, wheel_torque_and_speed_limits);
     tcase_add_test(tc, step_negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/asmc.h"
 
@@ -289,9 +290,5 @@ int main(void)
     tcase_add_test(tc, outputs_are_chip_levels_and_wheel_limited);
     tcase_add_test(tc, step_negative_statuses_leave_outputs_untouched);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

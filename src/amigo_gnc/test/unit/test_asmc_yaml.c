@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "amigo_check.h"
 #include "amigo_gnc/asmc_yaml.h"
 
 #ifndef AMIGO_CONFIG_DIR
@@ -255,9 +256,5 @@ int main(void)
     tcase_add_loop_test(tc, each_error_kind_names_file_line_key, 0, (int)(sizeof BAD / sizeof BAD[0]));
     tcase_add_test(tc, null_io_and_untouched);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

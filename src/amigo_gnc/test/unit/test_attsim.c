@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/vec.h"
 #include "amigo_gnc/attsim.h"
@@ -371,9 +372,5 @@ int main(void)
     tcase_add_test(tc, rk4_fourth_order);
     tcase_add_test(tc, determinism_callback_stop_and_negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

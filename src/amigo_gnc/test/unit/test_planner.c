@@ -28,6 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_dynamics/bodies.h"
 #include "amigo_dynamics/orbit.h"
 #include "amigo_dynamics/robot.h"
@@ -723,9 +724,5 @@ int main(void)
     tcase_add_test(tc, route_through_waypoints_figure9);
     tcase_add_test(tc, jacobi_crit_of_cube_matches_point_mass);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(s);
 }

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amigo_check.h"
 #include "amigo_gnc/sequencer.h"
 
 #define AMIGO_PI_TEST 3.14159265358979323846
@@ -576,9 +577,5 @@ int main(void)
     tcase_add_test(tc, attitude_helpers);
     tcase_add_test(tc, quiet_after_touchdown);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }

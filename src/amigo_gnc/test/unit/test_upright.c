@@ -27,6 +27,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "actuators_bench.h"
+#include "amigo_check.h"
 #include "amigo_dynamics/bvh.h"
 #include "amigo_dynamics/contact.h"
 #include "amigo_dynamics/integrator.h"
@@ -359,7 +361,7 @@ static void run_upright(double K, double C, double mu, int axis, double sign, up
         ck_assert(s.p.thrust_axis_B[i][2] == 1.0);
     }
     amigo_actuators_state as;
-    amigo_actuators_init(&ap, &as);
+    act_start(&ap, &as, NULL);
 
     /* start on the side at the closed-form rest tilt, 0.1 mm up; settle 200 s without thrust */
     double a = sign * side_rest_tilt(&s.p, axis), q0[4] = {0, 0, 0, cos(0.5 * a)};
@@ -408,12 +410,10 @@ static void run_upright(double K, double C, double mu, int axis, double sign, up
             u[ax] = uo.u_nm;
             lift |= uo.lift;
         }
-        amigo_actuators_command c = {t, lift ? AMIGO_ACTUATORS_MODE_LIFT : AMIGO_ACTUATORS_MODE_ATTITUDE,
-                                     {u[0], u[1], 0.0}};
-        ck_assert_int_eq(amigo_actuators_submit(&ap, &as, &c), AMIGO_OK);
         amigo_actuators_input ai = {t, y[AMIGO_ROBOT_Y_WHEEL]};
         amigo_actuators_output ao;
-        ck_assert(amigo_actuators_step(&ap, &as, &ai, &ao) >= 0);
+        act_fire(&ap, &as, act_cmd(t, lift ? AMIGO_ACTUATORS_MODE_LIFT : AMIGO_ACTUATORS_MODE_ATTITUDE, u[0], u[1], 0.0),
+                 &ai, &ao);
         for (int i = 0; i < 8; ++i) s.u.thrust_n[i] = ao.thrust_n[i];
         ck_assert_int_eq(amigo_ode_advance(o, t + dt, &tr, y, NULL), AMIGO_OK);
         t += dt;
@@ -598,9 +598,5 @@ int main(void)
     tcase_add_test(tc, uprights_damping_and_friction);
     tcase_add_test(tc, planar_model_torque_only);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }
