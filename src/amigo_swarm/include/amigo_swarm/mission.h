@@ -15,6 +15,12 @@
  * (h_contact_s) otherwise; the integrator is reset at every outer step (every command change is a
  * discontinuity).
  *
+ * The robot's mission logic (everything below from "Launch attitude" to "Landing" and the site
+ * bookkeeping) is the on-board hop executive amigo_gnc/hopexec.h, one per robot, the same object the
+ * ROS sequencer node runs: this runner gives it the true state (or the navigation belief for planning),
+ * runs the ASMC it gates and the actuator bridge in process, and integrates the plant. The choices are
+ * documented here and implemented in hopexec.c.
+ *
  * Choices where the cores leave a gap (documented, parameters):
  * - Launch attitude. The burn fires all 8 nozzles along body +z, so the robot must point +z along the
  *   burn direction first, but a robot resting on its cube cannot turn: the chip's largest torque
