@@ -2,12 +2,21 @@
 //
 // A shim (GUIDE.md 4): the physics is the amigo_dynamics core's (robot.h: rotating-frame translation,
 // gyrostat attitude, the 8 nozzles, gravity-gradient torque, regolith contact; integrator.h: RK4;
-// polygrav.h gravity; bvh.h terrain; bodies.h the asteroid). This file reads the parameters, builds the
-// world once, validates every input, holds the latest valid command over each step, steps the core on a
-// wall timer (faster than real time by ~real_time_factor) and publishes /clock, per robot odom /
-// wheel_state / nozzle_state / contact / joint_states, TF asteroid_inertial -> asteroid_fixed ->
-// <robot>/base_link, /diagnostics, and the loaded mesh once (latched /asteroid/mesh, for rviz). Topics
-// and parameters: docs/ros_api.md.
+// polygrav.h gravity; bvh.h + terrain_patch.h terrain; bodies.h the asteroid). This file reads the
+// parameters, builds the world once, validates every input, holds the latest valid command over each
+// step, steps the core on a wall timer (faster than real time by ~real_time_factor) and publishes /clock,
+// per robot odom / wheel_state / nozzle_state / contact / joint_states, TF asteroid_inertial ->
+// asteroid_fixed -> <robot>/base_link, /diagnostics, and the loaded mesh once (latched /asteroid/mesh,
+// for rviz). Topics and parameters: docs/ros_api.md; the performance choices: docs/performance.md.
+//
+// Timing (sim time): each wall tick (every clock_period_s / real_time_factor wall seconds) runs
+// clock_period_s / dt_s node steps and then publishes /clock once; commands arriving between ticks are
+// applied from the next tick on. clock_period_s is at most the smallest control period of the robots'
+// nodes (attitude_controller/dt_s, actuator_bridge/valve_period_s, sequencer/step_period_s, read from the
+// parameter server when present): every control timer fires once per /clock message. Within a node step
+// the core integrates with RK4 at integrator/h_s (contact stiffness) while a terrain patch is in reach,
+// at integrator/h_free_s when no contact is possible over the step, and not at all while the robot
+// sleeps (at rest in contact, no thrust, no wheel torque: the batch runner's rule, mission.c).
 #include <chrono>
 #include <memory>
 #include <string>
@@ -18,7 +27,6 @@
 #include <visualization_msgs/Marker.h>
 
 #include "dynamics_convert.h"
-#include "terrain_patch.h"
 #include "shim_util.h"
 
 extern "C" {
@@ -31,6 +39,7 @@ extern "C" {
 #include "amigo_dynamics/robot.h"
 #include "amigo_dynamics/shape.h"
 #include "amigo_dynamics/surface.h"
+#include "amigo_dynamics/terrain_patch.h"
 #include "amigo_dynamics/urdf_model.h"
 }
 
@@ -42,10 +51,17 @@ struct SimRobot {
     amigo_robot_params p{};
     amigo_robot_input u{};
     amigo_field_cache gravity{};  // Taylor cache of the exact field (field_cache.h), updated once per step
-    TerrainPatch terrain;  // local BVH for the contact queries (terrain_patch.h)
+    std::unique_ptr<amigo_terrain_patch, void (*)(amigo_terrain_patch *)> terrain{nullptr, amigo_terrain_patch_destroy};
     amigo_robot_world w_local{};  // the world with this robot's gravity cache
+    // RK4 at integrator/h_s (terrain in reach) and at integrator/h_free_s (no contact possible)
     std::unique_ptr<amigo_ode, void (*)(amigo_ode *)> ode{nullptr, amigo_ode_destroy};
+    std::unique_ptr<amigo_ode, void (*)(amigo_ode *)> ode_free{nullptr, amigo_ode_destroy};
     double y[AMIGO_ROBOT_NY] = {0};
+    // written by the right-hand side (RK4 stages of the current step): contact force applied at any
+    // stage, and the largest gravity magnitude seen [m/s^2] (the travel bound of the next step)
+    mutable bool contact_seen = false;
+    mutable double g_max_mps2 = 0;
+    bool asleep = false;
     double wheel_angle_rad = 0;  // visualisation only (wheel_joint); not a dynamic state
     Latest<amigo_msgs::WheelState> wheel_cmd;
     Latest<amigo_msgs::NozzleState> nozzle_cmd;
@@ -61,7 +77,12 @@ struct SimRobot {
 namespace {
 int robot_rhs(double, const double *y, double *ydot, void *user) {
     const SimRobot *r = static_cast<const SimRobot *>(user);
-    return amigo_robot_deriv(&r->p, &r->w_local, &r->u, y, ydot, nullptr) < 0 ? -1 : 0;
+    amigo_robot_output o;
+    if (amigo_robot_deriv(&r->p, &r->w_local, &r->u, y, ydot, &o) < 0) return -1;
+    if (o.contact.n_active > 0) r->contact_seen = true;
+    const double *g = o.gravity.g_A_mps2;
+    r->g_max_mps2 = std::max(r->g_max_mps2, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+    return 0;
 }
 void robot_project(double, double *y, void *user) {
     const SimRobot *r = static_cast<const SimRobot *>(user);
@@ -78,17 +99,42 @@ public:
         pnh.getParam("robot_name_prefix", prefix);  // a naming convention, not a physical parameter
         dt_s_ = param_positive(pnh, "dt_s");
         rtf_ = param_positive(pnh, "real_time_factor");
-        wall_tick_hz_ = param_positive(pnh, "wall_tick_hz");
-        // several node steps per wall tick at high real-time factors: /clock (which every node of the
-        // graph receives) goes out once per tick, not once per step
-        steps_per_tick_ = std::max(1L, std::lround(rtf_ / (wall_tick_hz_ * dt_s_)));
+        const double clock_req_s = param_positive(pnh, "clock_period_s");
         publish_period_s_ = param_positive(pnh, "publish_period_s");
+        joint_state_period_s_ = param_positive(pnh, "joint_state_period_s");
         cmd_timeout_s_ = param_positive(pnh, "cmd_timeout_s");
         h_s_ = param_positive(pnh, "integrator/h_s");
+        h_free_s_ = param_positive(pnh, "integrator/h_free_s");
         recenter_m_ = param_positive(pnh, "gravity/recenter_m");
         patch_margin_m_ = param_positive(pnh, "terrain/margin_m");
         patch_rebuild_m_ = param_positive(pnh, "terrain/rebuild_m");
+        patch_max_faces_ = param_int(pnh, "terrain/max_faces", 1, 1 << 24);
+        sleep_speed_mps_ = param_double(pnh, "sleep/speed_mps");
+        sleep_rate_radps_ = param_double(pnh, "sleep/rate_radps");
+        if (!(sleep_speed_mps_ >= 0) || !(sleep_rate_radps_ >= 0))
+            fatal(pnh, "sleep/speed_mps and sleep/rate_radps must be >= 0 (0: robots never sleep)");
         gravity_gradient_ = param_bool(pnh, "gravity/gradient_torque");
+        // /clock: every clock_period_s of sim time (a whole number of node steps), never coarser than the
+        // smallest control period of the robots' nodes
+        const std::string names[3] = {"attitude_controller/dt_s", "actuator_bridge/valve_period_s", "sequencer/step_period_s"};
+        double control_min_s = clock_req_s;
+        std::string control_min_key;
+        for (int i = 0; i < n; ++i)
+            for (const auto &k : names) {
+                const std::string key = "/" + prefix + std::to_string(i + 1) + "/" + k;
+                double v = 0;
+                if (nh.getParam(key, v) && std::isfinite(v) && v > 0 && v < control_min_s) {
+                    control_min_s = v;
+                    control_min_key = key;
+                }
+            }
+        steps_per_tick_ = std::max(1L, static_cast<long>(std::floor(control_min_s / dt_s_ + 1e-9)));
+        if (!control_min_key.empty())
+            ROS_WARN("dynamics: clock_period_s %.4g s > %s = %.4g s: /clock every %.4g s", clock_req_s,
+                     control_min_key.c_str(), control_min_s, steps_per_tick_ * dt_s_);
+        else if (std::fabs(steps_per_tick_ * dt_s_ - clock_req_s) > 1e-9 * clock_req_s)
+            ROS_WARN("dynamics: clock_period_s %.4g s is not a multiple of dt_s %.4g s: /clock every %.4g s", clock_req_s,
+                     dt_s_, steps_per_tick_ * dt_s_);
         make_world(pnh);
         for (int i = 0; i < n; ++i) robots_.emplace_back(make_robot(nh, pnh, prefix + std::to_string(i + 1)));
 
@@ -102,8 +148,9 @@ public:
         for (auto &r : robots_) connect(nh, *r);
         wall0_ = std::chrono::steady_clock::now();
         timer_ = nh.createWallTimer(ros::WallDuration(steps_per_tick_ * dt_s_ / rtf_), &DynamicsShim::tick, this);
-        ROS_INFO("dynamics: %zu robot(s) on %s (%zu faces), dt %.4g s (%ld per wall tick), RK4 h %.4g s, %.4g x real time",
-                 robots_.size(), body_.c_str(), n_faces_, dt_s_, steps_per_tick_, h_s_, rtf_);
+        ROS_INFO("dynamics: %zu robot(s) on %s (%zu faces), dt %.4g s, /clock every %.4g s, RK4 h %.4g s (free flight "
+                 "%.4g s), %.4g x real time",
+                 robots_.size(), body_.c_str(), n_faces_, dt_s_, steps_per_tick_ * dt_s_, h_s_, h_free_s_, rtf_);
     }
 
     ~DynamicsShim() {
@@ -223,7 +270,17 @@ private:
         }
         const double *sc = p.contact_shape.r_sphere_B_m;
         bound = std::max(bound, std::sqrt(sc[0] * sc[0] + sc[1] * sc[1] + sc[2] * sc[2]) + p.contact_shape.sphere_radius_m);
-        r->terrain.init(&shape_, bvh_, bound, patch_margin_m_, patch_rebuild_m_);
+        amigo_terrain_patch_params tpp = amigo_terrain_patch_params_default();
+        tpp.bound_m = bound;
+        tpp.margin_m = patch_margin_m_;
+        tpp.rebuild_m = patch_rebuild_m_;
+        tpp.max_faces = static_cast<size_t>(patch_max_faces_);
+        require_ok(pnh, amigo_terrain_patch_params_validate(&tpp), "amigo_terrain_patch_params_validate (terrain/*)");
+        amigo_terrain_patch *tp = nullptr;
+        require_ok(pnh, amigo_terrain_patch_create(&tpp, &shape_, bvh_, &tp), "amigo_terrain_patch_create");
+        r->terrain.reset(tp);
+        // a_max for the travel bound: all 8 nozzles at full thrust
+        r_accel_thrust_ = std::max(r_accel_thrust_, AMIGO_ROBOT_N_NOZZLES * thrust_max_n_ / p.mass_kg);
 
         // initial state (physical: required)
         amigo_robot_state st{};
@@ -260,15 +317,18 @@ private:
         require_ok(pnh, amigo_robot_state_pack(&st, r->y), "amigo_robot_state_pack");
         require_ok(pnh, amigo_field_cache_update(&r->gravity, r->y + AMIGO_ROBOT_Y_R, nullptr), "amigo_field_cache_update");
 
-        amigo_ode_params op = amigo_ode_params_default();
-        op.method = AMIGO_ODE_RK4;
-        op.n = AMIGO_ROBOT_NY;
-        op.h_s = h_s_;
-        require_ok(pnh, amigo_ode_params_validate(&op), "amigo_ode_params_validate");
-        amigo_ode *o = nullptr;
-        require_ok(pnh, amigo_ode_create(&op, robot_rhs, nullptr, robot_project, r.get(), &o), "amigo_ode_create");
-        r->ode.reset(o);
-        require_ok(pnh, amigo_ode_reset(o, 0.0, r->y), "amigo_ode_reset");
+        for (int k = 0; k < 2; ++k) {
+            amigo_ode_params op = amigo_ode_params_default();
+            op.method = AMIGO_ODE_RK4;
+            op.n = AMIGO_ROBOT_NY;
+            op.h_s = k == 0 ? h_s_ : h_free_s_;
+            require_ok(pnh, amigo_ode_params_validate(&op), k == 0 ? "amigo_ode_params_validate (integrator/h_s)"
+                                                                   : "amigo_ode_params_validate (integrator/h_free_s)");
+            amigo_ode *o = nullptr;
+            require_ok(pnh, amigo_ode_create(&op, robot_rhs, nullptr, robot_project, r.get(), &o), "amigo_ode_create");
+            (k == 0 ? r->ode : r->ode_free).reset(o);
+            require_ok(pnh, amigo_ode_reset(o, 0.0, r->y), "amigo_ode_reset");
+        }
         return r;
     }
 
@@ -280,10 +340,13 @@ private:
         r.pub_contact = nh.advertise<amigo_msgs::ContactState>(ns + "contact", 10);
         r.pub_joint = nh.advertise<sensor_msgs::JointState>(ns + "joint_states", 10);
         SimRobot *rp = &r;
+        // commands: small messages that must arrive before the next tick (no Nagle delay)
         r.sub_wheel = nh.subscribe<amigo_msgs::WheelState>(
-            ns + "wheel_cmd", 10, [this, rp](const amigo_msgs::WheelState::ConstPtr &m) { on_wheel(*rp, *m); });
+            ns + "wheel_cmd", 10, [this, rp](const amigo_msgs::WheelState::ConstPtr &m) { on_wheel(*rp, *m); },
+            ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
         r.sub_nozzle = nh.subscribe<amigo_msgs::NozzleState>(
-            ns + "nozzle_cmd", 10, [this, rp](const amigo_msgs::NozzleState::ConstPtr &m) { on_nozzle(*rp, *m); });
+            ns + "nozzle_cmd", 10, [this, rp](const amigo_msgs::NozzleState::ConstPtr &m) { on_nozzle(*rp, *m); },
+            ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
     }
 
     // ---- input validation: rejected inputs are counted and never integrated ----
@@ -310,85 +373,149 @@ private:
 
     // ---- the step ----
     void tick(const ros::WallTimerEvent &) {
+        const auto w0 = std::chrono::steady_clock::now();
         for (long i = 0; i < steps_per_tick_; ++i) step();
         rosgraph_msgs::Clock c;
         c.clock = ros::Time(t_s_);
         clock_pub_.publish(c);
+        wall_tick_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     }
 
     void step() {
         const double t_next = t_s_ + dt_s_;
         const ros::Time now(t_s_);
+        const auto w0 = std::chrono::steady_clock::now();
         for (auto &rp : robots_) {
             SimRobot &r = *rp;
             // the latest valid command, held over the step; stale -> thrusters off, wheel torque 0
             const bool fresh_n = r.nozzle_cmd.fresh(now, cmd_timeout_s_), fresh_w = r.wheel_cmd.fresh(now, cmd_timeout_s_);
             r.u = amigo_robot_input_zero();
+            bool actuated = false;
             if (fresh_n)
-                for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i)
+                for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) {
                     r.u.thrust_n[i] = std::min(r.nozzle_cmd.value.thrust_n[i], thrust_max_n_);  // within tol_
-            if (fresh_w)
+                    actuated = actuated || r.u.thrust_n[i] > 0;
+                }
+            if (fresh_w) {
                 r.u.wheel_torque_nm = std::max(-wheel_torque_max_nm_, std::min(wheel_torque_max_nm_, r.wheel_cmd.value.torque_nm));
+                actuated = actuated || r.u.wheel_torque_nm != 0;
+            }
             const bool stale = !fresh_n && !fresh_w;
             if (stale && !r.stale && (r.nozzle_cmd.valid || r.wheel_cmd.valid)) diag_.inc("stale_" + r.name);
             r.stale = stale;
-            const amigo_bvh *terrain = nullptr;
-            const amigo_status sp = r.terrain.select(r.y + AMIGO_ROBOT_Y_R, &terrain);
+            if (r.asleep && !actuated) {
+                // at rest in contact with nothing acting: the state is held (the batch runner's sleeping)
+                advance_wheel_angle(r, r.y[AMIGO_ROBOT_Y_WHEEL]);
+                note_contact(r, true);
+                continue;
+            }
+            if (r.asleep) ++n_wakeups_;
+            r.asleep = false;
+            // terrain for this step: none when no contact is possible, the local patch, or the full tree
+            const double *v = r.y + AMIGO_ROBOT_Y_V;
+            const double *x = r.y + AMIGO_ROBOT_Y_R;
+            const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            const double w2 = dot3(world_.omega_AN_A_radps, world_.omega_AN_A_radps);
+            const double a_max = r_accel_thrust_ + 2.0 * r.g_max_mps2 + w2 * std::sqrt(dot3(x, x)) +
+                                 2.0 * std::sqrt(w2) * speed;  // thrust, gravity (x2), centrifugal, Coriolis
+            const double travel = dt_s_ * (speed + a_max * dt_s_);
+            amigo_terrain_patch_output to;
+            const amigo_status sp = amigo_terrain_patch_update(r.terrain.get(), x, travel, &to);
             if (sp < 0) {
                 diag_.core_error("terrain " + r.name, sp);
                 ROS_ERROR_THROTTLE(5.0, "dynamics: %s: terrain patch: %s", r.name.c_str(), amigo_status_str(sp));
                 r.step_ok = false;
                 continue;
             }
-            r.w_local.terrain = terrain;
+            r.w_local.terrain = to.terrain;
             // gravity: re-anchor (one exact evaluation) when the robot left the cache's radius; the RK4
             // stages then evaluate the cache's const view
-            const amigo_status sg = amigo_field_cache_update(&r.gravity, r.y + AMIGO_ROBOT_Y_R, nullptr);
+            const amigo_status sg = amigo_field_cache_update(&r.gravity, x, nullptr);
             if (sg < 0) {
                 diag_.core_error("gravity " + r.name, sg);
                 ROS_ERROR_THROTTLE(5.0, "dynamics: %s: gravity cache: %s", r.name.c_str(), amigo_status_str(sg));
                 continue;
             }
+            amigo_ode *ode = to.terrain ? r.ode.get() : r.ode_free.get();
             double t_reached = 0, y[AMIGO_ROBOT_NY];
-            const amigo_status s = amigo_ode_advance(r.ode.get(), t_next, &t_reached, y, nullptr);
+            r.contact_seen = false;
+            r.g_max_mps2 = 0;
+            amigo_status s = amigo_ode_reset(ode, t_s_, r.y);
+            if (s >= 0) s = amigo_ode_advance(ode, t_next, &t_reached, y, nullptr);
             if (s < 0) {
                 diag_.core_error("ode_advance " + r.name, s);
                 ROS_ERROR_THROTTLE(5.0, "dynamics: %s: integrator: %s (%s)", r.name.c_str(), amigo_status_str(s),
-                                   amigo_ode_last_error(r.ode.get()));
-                amigo_ode_reset(r.ode.get(), t_next, r.y);  // keep the clock; the state stays at its last good value
-                r.step_ok = false;
+                                   amigo_ode_last_error(ode));
+                r.step_ok = false;  // the state stays at its last good value; the clock goes on
                 continue;
             }
-            r.wheel_angle_rad = std::remainder(r.wheel_angle_rad + dt_s_ * 0.5 * (r.y[AMIGO_ROBOT_Y_WHEEL] + y[AMIGO_ROBOT_Y_WHEEL]),
-                                               2.0 * M_PI);
+            advance_wheel_angle(r, 0.5 * (r.y[AMIGO_ROBOT_Y_WHEEL] + y[AMIGO_ROBOT_Y_WHEEL]));
             std::copy(y, y + AMIGO_ROBOT_NY, r.y);
             r.step_ok = true;
-            // touchdowns at the node step (an impact at a few cm/s lasts ~0.1 s, shorter than the publish
-            // period): one contact evaluation per step, only while the terrain patch is in reach
-            if (terrain) {
+            // touchdowns at the node step: contact force applied at any RK4 stage of the step (an impact
+            // at a few cm/s lasts ~0.1 s, shorter than the step)
+            note_contact(r, to.terrain && r.contact_seen);
+            // fall asleep: nothing acting, slow, in contact at the end of the step
+            if (!actuated && to.terrain && r.contact_seen && speed_rate_below_sleep(r)) {
                 amigo_robot_output o;
                 double yd[AMIGO_ROBOT_NY];
-                if (amigo_robot_deriv(&r.p, &r.w_local, &r.u, r.y, yd, &o) >= 0) note_contact(r, o.contact.n_active > 0);
-            } else {
-                note_contact(r, false);
+                if (amigo_robot_deriv(&r.p, &r.w_local, &r.u, r.y, yd, &o) >= 0 && o.contact.n_active > 0) {
+                    r.asleep = true;
+                    ++n_sleeps_;
+                }
             }
         }
+        wall_step_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
         t_s_ = t_next;
         ++n_steps_;
         if (t_s_ + 1e-9 >= next_publish_s_) {
             next_publish_s_ += publish_period_s_;
+            const auto w1 = std::chrono::steady_clock::now();
             publish();
+            wall_publish_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();
+        }
+        if (t_s_ + 1e-9 >= next_joint_s_) {
+            next_joint_s_ += joint_state_period_s_;
+            const ros::Time stamp(t_s_);
+            for (auto &rp : robots_)
+                rp->pub_joint.publish(to_wheel_joint(rp->name + "/wheel_joint", rp->wheel_angle_rad, rp->y[AMIGO_ROBOT_Y_WHEEL], stamp));
         }
         if (t_s_ + 1e-9 >= next_diag_s_) {
             next_diag_s_ += 1.0;
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
             diag_.set("steps", n_steps_);
-            long exact = 0;
-            for (auto &r : robots_) exact += r->gravity.n_exact;
+            long exact = 0, asleep = 0;
+            for (auto &r : robots_) {
+                exact += r->gravity.n_exact;
+                asleep += r->asleep ? 1 : 0;
+            }
             diag_.set("gravity_exact_evals", exact);
+            diag_.set("robots_asleep", asleep);
+            diag_.set("sleeps", n_sleeps_);
+            diag_.set("wakeups", n_wakeups_);
             diag_.note("achieved_real_time_factor", std::to_string(wall > 0 ? t_s_ / wall : 0.0));
+            // where the node's wall time goes (benchmarks: docs/performance.md)
+            diag_.note("wall_s_ticks", std::to_string(wall_tick_s_));
+            diag_.note("wall_s_stepping", std::to_string(wall_step_s_));
+            diag_.note("wall_s_publishing", std::to_string(wall_publish_s_));
             diag_.publish(ros::Time(t_s_));
         }
+    }
+
+    static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+    // relative speed and body rate (omega_BA = omega_BN - R_BA omega_AN) below the sleep thresholds
+    bool speed_rate_below_sleep(const SimRobot &r) const {
+        const double *v = r.y + AMIGO_ROBOT_Y_V;
+        if (!(std::sqrt(dot3(v, v)) < sleep_speed_mps_)) return false;
+        double wAN_B[3], w[3];
+        q_rotate_inv(r.y + AMIGO_ROBOT_Y_Q, world_.omega_AN_A_radps, wAN_B);
+        for (int k = 0; k < 3; ++k) w[k] = r.y[AMIGO_ROBOT_Y_W + k] - wAN_B[k];
+        return std::sqrt(dot3(w, w)) < sleep_rate_radps_;
+    }
+
+    void advance_wheel_angle(SimRobot &r, double wheel_speed_radps) {
+        r.wheel_angle_rad = std::remainder(r.wheel_angle_rad + dt_s_ * wheel_speed_radps, 2.0 * M_PI);
     }
 
     void publish() {
@@ -432,7 +559,6 @@ private:
             r.pub_wheel.publish(to_wheel_state(st.wheel_speed_radps,
                                                r.wheel_cmd.valid ? r.wheel_cmd.value.speed_cmd_radps : 0.0,
                                                out.wheel_torque_applied_nm, h, sat, stamp, r.base));
-            r.pub_joint.publish(to_wheel_joint(r.name + "/wheel_joint", r.wheel_angle_rad, st.wheel_speed_radps, stamp));
             amigo_msgs::NozzleState ns;
             if (!r.stale && r.nozzle_cmd.fresh(stamp, cmd_timeout_s_)) ns = r.nozzle_cmd.value;  // what is applied
             for (int i = 0; i < AMIGO_ROBOT_N_NOZZLES; ++i) ns.thrust_n[i] = r.u.thrust_n[i];
@@ -481,10 +607,13 @@ private:
         return cs;
     }
 
-    double wall_tick_hz_ = 0;
     long steps_per_tick_ = 1;
-    double dt_s_ = 0, rtf_ = 0, publish_period_s_ = 0, cmd_timeout_s_ = 0, h_s_ = 0, recenter_m_ = 0;
+    double dt_s_ = 0, rtf_ = 0, publish_period_s_ = 0, joint_state_period_s_ = 0, cmd_timeout_s_ = 0, h_s_ = 0,
+           h_free_s_ = 0, recenter_m_ = 0;
     double patch_margin_m_ = 0, patch_rebuild_m_ = 0;
+    int patch_max_faces_ = 0;
+    double sleep_speed_mps_ = 0, sleep_rate_radps_ = 0;
+    double r_accel_thrust_ = 0;  // [m/s^2] largest thrust acceleration of any robot (travel bound)
     bool gravity_gradient_ = true;
     double thrust_max_n_ = 0, isp_s_ = 0, wheel_torque_max_nm_ = 0, wheel_speed_max_radps_ = 0, tol_ = 0;
     amigo_contact_params contact_{};
@@ -501,8 +630,9 @@ private:
     std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;  // created after the parameters are valid
     ros::WallTimer timer_;
     std::chrono::steady_clock::time_point wall0_;
-    double t_s_ = 0, next_publish_s_ = 0, next_diag_s_ = 0;
-    long n_steps_ = 0;
+    double t_s_ = 0, next_publish_s_ = 0, next_joint_s_ = 0, next_diag_s_ = 0;
+    long n_steps_ = 0, n_sleeps_ = 0, n_wakeups_ = 0;
+    double wall_tick_s_ = 0, wall_step_s_ = 0, wall_publish_s_ = 0;
 };
 
 }  // namespace amigo_ros
