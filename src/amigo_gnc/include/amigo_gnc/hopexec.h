@@ -16,8 +16,8 @@
  *    burn-start state; BURN: re-targeted from the actual state at its start, flown along body +z;
  *  - landing in two braking stages (stage 0 against the arrival velocity down to a hover height,
  *    stage 1 along the local vertical to touchdown at ~1 mm/s), braking trims;
- *  - up-righting: mode 0 = pop-up (a lift-off burn from the tipped rest, then the stage-0/1 landing of
- *    the fall), mode 1 = the paper's eq 47 controller per chip axis in contact (upright.h);
+ *  - up-righting: mode 0 = pop-up (a lift-off burn from the tipped rest, a pulsed burn cancelling the
+ *    horizontal velocity it left, then the stage-0/1 landing of the fall), mode 1 = the paper's eq 47 controller per chip axis in contact (upright.h);
  *  - site bookkeeping: landing errors, sites reached, correction hops, dropped sites.
  *
  * What it does not do: sensing (the caller gives position, velocity, attitude, rates and the contact
@@ -95,6 +95,28 @@ typedef struct amigo_hopexec_params {
                                         error from ~6 m to < 2.5 m), 0 = at the rest point (default: with
                                         the full contact dynamics and the ASMC the default swarm reaches
                                         12/12 sites this way and only 5/12 with 1 as tuned today - open) */
+    /* up-righting pop-up (upright_mode 0; hopexec.c "Up-righting pop-up"): lift-off along the tipped body
+     * +z, a pulsed burn that cancels the horizontal velocity the tipped lift-off left, the hop's landing */
+    double upright_flight_s;       /**< [s] the up-righting lift-off is sized for this ballistic flight after
+                                        it (flat-ground estimate from the vertical component of the tipped
+                                        thrust), > 0; default 350 s (the ASMC turns ~1.5 rad in ~320 s, and
+                                        the chip's +z thrust while it turns lengthens the flight) */
+    double upright_liftoff_max_s;  /**< [s] longest up-righting lift-off (also when the tipped thrust can
+                                        hardly lift the robot), >= 10; default 250 s (a tipped lift-off of
+                                        t_l throws the robot a_T t_l sin(tilt) sideways: 3.6 cm/s at 250 s) */
+    double upright_cancel_rad;     /**< [rad] cancel attitude: the local vertical tilted by this against the
+                                        horizontal velocity, in (0, pi/2); default 50 deg (0.8727 rad): a
+                                        larger tilt brakes faster (a_T sin) and climbs less (a_T cos - g > 0
+                                        still with 6 nozzles on Itokawa); the turn grows only as its sqrt
+                                        (30 deg: 0.037 m/s took 410 s and climbed 10 m) */
+    double upright_align_rad;      /**< [rad] the cancel burn fires while the attitude error is below this
+                                        (1.5 x once firing), > 0; default 0.1 rad */
+    double upright_cancel_mps;     /**< [m/s] the cancel burn ends when the horizontal velocity along its
+                                        initial direction is below this (none below it), > 0; default 1e-3 */
+    int upright_cancel_reaims;     /**< [-] new cancel attitudes against the horizontal velocity left across
+                                        the first one when above 3 upright_cancel_mps, >= 0; default 0 (the
+                                        chip's thrust during the new turn adds ~1 cm/s: 2 re-aims took a
+                                        5 mm/s residual to 27 mm/s in default_swarm) */
 } amigo_hopexec_params;
 
 /** What the robot senses at the start of a step (SI, frames as named). */
@@ -165,7 +187,8 @@ typedef struct amigo_hopexec amigo_hopexec;
 
 /** Defaults (the batch runner's scenario defaults, amigo_swarm scenario.h): sequencer/upright defaults,
  *  dt 0.5 s, max hop 80 m, cone 0.7 rad, escape fraction 0.7, tof factor 2, pop-up apex 300 s, site
- *  tolerance 5 m, 2 corrections, pop-up up-righting, refresh 0.5 m, hover 10 m (arc aimed at the rest point), ORIENT re-plan every 30 s; h_rest_m and a_T_mps2 must be set
+ *  tolerance 5 m, 2 corrections, pop-up up-righting, refresh 0.5 m, hover 10 m (arc aimed at the rest point), ORIENT re-plan every 30 s, up-righting pop-up flight 350 s
+ *  (lift-off <= 250 s), cancel tilt 50 deg, alignment 0.1 rad, cancelled below 1 mm/s (no re-aim); h_rest_m and a_T_mps2 must be set
  *  by the caller (0 here: invalid). */
 amigo_hopexec_params amigo_hopexec_params_default(void);
 

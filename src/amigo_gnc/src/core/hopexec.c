@@ -243,6 +243,9 @@ struct amigo_hopexec {
     int touched, braking;
     double v_n;
     int land_stage, brake_events, trims;
+    int up_phase, up_burning;  /* up-righting pop-up: 0 lift-off, 1 cancel (turn + pulsed burn), 2 landing */
+    int up_reaims;             /* cancel re-aims so far */
+    double up_h[3];            /* [-] horizontal direction of the velocity the tipped lift-off left */
     /* sensed this step */
     double t, y_r[3], y_nav[3], y_v[3], y_q[4], y_w[3];
     int in_contact;
@@ -289,6 +292,12 @@ amigo_hopexec_params amigo_hopexec_params_default(void)
     p.hover_height_m = 10.0;
     p.aim_at_hover = 0;
     p.replan_near_s = 30.0;
+    p.upright_flight_s = 350.0;
+    p.upright_liftoff_max_s = 250.0;
+    p.upright_cancel_rad = 50.0 * AMIGO_PI / 180.0;
+    p.upright_align_rad = 0.1;
+    p.upright_cancel_mps = 1e-3;
+    p.upright_cancel_reaims = 0;
     return p;
 }
 
@@ -297,10 +306,15 @@ amigo_status amigo_hopexec_params_validate(const amigo_hopexec_params *p)
     if (!p) return AMIGO_ERR_NULL;
     const double v[] = { p->dt_s, p->h_rest_m, p->a_T_mps2, p->max_hop_m, p->cone_rad, p->escape_fraction,
                          p->tof_factor, p->popup_apex_s, p->site_tolerance_m, p->gravity_refresh_m,
-                         p->hover_height_m, p->replan_near_s };
+                         p->hover_height_m, p->replan_near_s, p->upright_flight_s, p->upright_liftoff_max_s,
+                         p->upright_cancel_rad, p->upright_align_rad, p->upright_cancel_mps };
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) return AMIGO_ERR_NONFINITE;
     if (!(p->replan_near_s > 0)) return AMIGO_ERR_PARAM;
+    if (!(p->upright_flight_s > 0) || !(p->upright_liftoff_max_s >= 10.0) || !(p->upright_cancel_rad > 0) ||
+        !(p->upright_cancel_rad < 0.5 * AMIGO_PI) || !(p->upright_align_rad > 0) || !(p->upright_cancel_mps > 0) ||
+        p->upright_cancel_reaims < 0)
+        return AMIGO_ERR_PARAM;
     if (!(p->dt_s > 0) || !(p->h_rest_m > 0) || !(p->a_T_mps2 > 0) || !(p->max_hop_m > 0)) return AMIGO_ERR_PARAM;
     if (!(p->cone_rad > 0 && p->cone_rad <= 0.5 * AMIGO_PI)) return AMIGO_ERR_PARAM;
     if (!(p->escape_fraction > 0 && p->escape_fraction <= 1.0)) return AMIGO_ERR_PARAM;
@@ -467,6 +481,14 @@ static int local_up(amigo_hopexec *x, double up[3], double *g_mag)
     double g = amigo_v3_normalize(up);
     if (g_mag) *g_mag = g;
     return g > 0 ? 0 : -1;
+}
+
+/* [deg] slope under the robot: the local surface normal to the local vertical (telemetry) */
+static double slope_deg(amigo_hopexec *x)
+{
+    double up[3];
+    if (local_up(x, up, NULL) != 0) return NAN;
+    return acos(fmax(-1.0, fmin(1.0, amigo_v3_dot(up, x->n_ground)))) * 180.0 / AMIGO_PI;
 }
 
 /* ------------------------------------------------------------------ planning */
@@ -672,24 +694,111 @@ static int brake_now(amigo_hopexec *x)
     return h <= d_brake + 0.05 + fabs(x->v_n) * dt;
 }
 
-/* Up-righting pop-up (mode 0): at the end of its lift-off, the stage-0 braking attitude of the fall, fixed
- * for the flight (as a hop's landing attitude is fixed at its burn): the local vertical tilted by 25 deg
- * (the hop's stage-0 limit) against the horizontal velocity the tipped lift-off left; upright when that
- * is below 1 mm/s. */
-static void up_brake_target(amigo_hopexec *x)
+/* Up-righting pop-up (upright_mode 0), a documented choice in three phases (amigo_swarm/mission.h):
+ * - lift-off: all nozzles along the tipped body +z (the chip cannot turn the robot in contact: its
+ *   1.5e-6 N m is below the gravity moment about a cube edge), sized by up_liftoff_size() for a ballistic
+ *   flight of upright_flight_s after it, the time the ASMC needs to turn the robot (~1.2 rad at
+ *   ~3e-3 rad/s);
+ * - cancel (up_phase 1): a tipped lift-off also throws the robot sideways, a_T t_l sin(theta) (2-4 cm/s
+ *   at theta ~ 40 deg, the rest on a cube edge and the sphere), mostly horizontal: the hop's stage-0
+ *   brake (thrust within 35 deg of -v, descending) never fires on it and the robot came down sliding
+ *   at 1.6-3 cm/s and tipped again. The target is the local vertical tilted by upright_cancel_rad
+ *   against that horizontal velocity, fixed for the flight; all nozzles fire whenever the attitude is
+ *   within upright_align_rad of it (1.5 x while firing; the ASMC re-aligns between pulses), until the
+ *   horizontal velocity along its initial direction is below upright_cancel_mps. What is left across it
+ *   (Coriolis, 2 omega v ~ 1e-5 m/s^2 over the flight, turns the velocity: up to 1 cm/s in the plant of
+ *   test_hopexec) gets a new cancel attitude against it when above 3 upright_cancel_mps, at most
+ *   upright_cancel_reaims times (default 0: in the full dynamics the chip's +z thrust while the ASMC turns
+ *   the tilted robot to a new azimuth adds ~1 cm/s sideways, more than a 5 mm/s residual; default_swarm's
+ *   amigo2 went 5 -> 13 -> 27 mm/s with 2 re-aims). The burn climbs too (a_T cos(angle) > g): more time for the landing;
+ * - landing (up_phase 2): the hop's two-stage landing (brake_now) with the upright local-vertical
+ *   attitude, to touchdown at ~1 mm/s. */
+static double up_liftoff_size(amigo_hopexec *x)
+{
+    const amigo_hopexec_params *P = &x->p;
+    double up[3], g = 0, zB[3] = { 0, 0, 1 }, zA[3];
+    if (local_up(x, up, &g) != 0) return fmin(60.0, P->upright_liftoff_max_s);
+    amigo_q_rotate(zA, x->y_q, zB);
+    /* vertical net acceleration a_v of the lift-off; after t_l the CoM has v = a_v t_l and h = a_v t_l^2 / 2
+     * and falls back in (v + sqrt(v^2 + 2 g h)) / g = k t_l (flat ground) */
+    const double a_v = P->a_T_mps2 * amigo_v3_dot(zA, up) - g;
+    if (!(a_v > 0.1 * g)) return P->upright_liftoff_max_s; /* hardly rises: the longest push */
+    const double k = (a_v + sqrt(a_v * a_v + g * a_v)) / g;
+    return fmin(fmax(P->upright_flight_s / k, 10.0), P->upright_liftoff_max_s);
+}
+
+/* the upright attitude over the robot: the local surface frame turned so that body +z is along the local
+ * vertical; 0 on success */
+static int vertical_frame(amigo_hopexec *x, double q_AT[4])
 {
     amigo_surface_point sp;
-    double q_loc[4], up[3], d[3], h[3];
-    if (amigo_surface_frame(x->w.bvh, x->y_r, q_loc, &sp) < 0) return;
-    memcpy(x->q_site, q_loc, sizeof q_loc);
-    if (local_up(x, up, NULL) != 0) return;
-    const double *v = x->y_v;
-    amigo_v3_axpy(h, v, -amigo_v3_dot(v, up), up);
-    if (!(amigo_v3_normalize(h) > 1e-3)) amigo_v3_set(h, 0, 0, 0);
-    const double a = 25.0 * AMIGO_PI / 180.0;
-    for (int k = 0; k < 3; ++k) d[k] = cos(a) * up[k] - sin(a) * h[k];
-    amigo_v3_normalize(d);
-    launch_attitude(q_loc, sp.n_A, d, x->q_site);
+    double q_loc[4], up[3];
+    if (amigo_surface_frame(x->w.bvh, x->y_r, q_loc, &sp) < 0 || local_up(x, up, NULL) != 0) return -1;
+    launch_attitude(q_loc, sp.n_A, up, q_AT);
+    return 0;
+}
+
+/* the cancel attitude against the current horizontal velocity when it is above thr [m/s] (phase 1),
+ * else the landing (phase 2) */
+static void up_cancel_aim(amigo_hopexec *x, double thr)
+{
+    const amigo_hopexec_params *P = &x->p;
+    double up[3], h[3];
+    x->up_burning = 0;
+    if (local_up(x, up, NULL) != 0) { x->up_phase = 2; return; }
+    amigo_v3_axpy(h, x->y_v, -amigo_v3_dot(x->y_v, up), up);
+    const double vh = amigo_v3_normalize(h);
+    if (vh > thr) {
+        amigo_surface_point sp;
+        double q_loc[4], d[3];
+        if (amigo_surface_frame(x->w.bvh, x->y_r, q_loc, &sp) >= 0) {
+            const double a = P->upright_cancel_rad;
+            for (int k = 0; k < 3; ++k) d[k] = cos(a) * up[k] - sin(a) * h[k];
+            amigo_v3_normalize(d);
+            launch_attitude(q_loc, sp.n_A, d, x->q_site);
+            amigo_v3_copy(x->up_h, h);
+            x->up_phase = 1;
+            emit(x, "up-righting pop-up: %.4f m/s horizontal to cancel, turning %.1f deg against it%s", vh,
+                 a * 180.0 / AMIGO_PI, x->up_reaims > 0 ? " (re-aimed)" : "");
+            return;
+        }
+    }
+    x->up_phase = 2;
+    (void)vertical_frame(x, x->q_site); /* (failure: the target stays) */
+    emit(x, "up-righting pop-up: %.4f m/s horizontal left, %.2f m altitude, turning upright for the landing", vh,
+         x->altitude_m);
+}
+
+/* the pop-up's flight starts (end of its lift-off, or an attempt entered airborne) */
+static void up_fall_start(amigo_hopexec *x)
+{
+    x->land_stage = 0; x->braking = 0; x->brake_events = 0; x->trims = 0;
+    x->up_reaims = 0;
+    up_cancel_aim(x, x->p.upright_cancel_mps);
+}
+
+/* the cancel phase, one step (airborne): 1 when all nozzles fire this step */
+static int up_cancel_step(amigo_hopexec *x, int *asmc_reset)
+{
+    const amigo_hopexec_params *P = &x->p;
+    double up[3], h[3];
+    if (local_up(x, up, NULL) != 0) return 0;
+    amigo_v3_axpy(h, x->y_v, -amigo_v3_dot(x->y_v, up), up);
+    const double along = amigo_v3_dot(h, x->up_h);
+    if (along <= P->upright_cancel_mps) {
+        /* cancelled along its direction: re-aim against what is left across it, or land */
+        *asmc_reset = 1;
+        const double thr = x->up_reaims < P->upright_cancel_reaims ? 3.0 * P->upright_cancel_mps : INFINITY;
+        x->up_reaims++;
+        up_cancel_aim(x, thr);
+        return 0;
+    }
+    const double err = att_error(x->q_site, x->y_q);
+    const double lim = x->up_burning ? 1.5 * P->upright_align_rad : P->upright_align_rad;
+    const int fire = err <= lim;
+    if (!fire && x->up_burning) *asmc_reset = 1; /* the ASMC resumes after a pulse */
+    x->up_burning = fire;
+    return fire;
 }
 
 /* the landing is final: landing error, site bookkeeping */
@@ -787,7 +896,8 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
             break;
         case AMIGO_SEQ_BURN: start_burn(x); x->touched = 0; x->land_stage = 0; x->brake_events = 0; x->trims = 0; break;
         case AMIGO_SEQ_TOUCHDOWN:
-            if (!x->touched) emit(x, "touchdown at %.4f m/s, %.1f deg from the local normal", x->speed, x->tilt * 180.0 / AMIGO_PI);
+            if (!x->touched) emit(x, "touchdown at %.4f m/s, %.1f deg from the local normal (slope %.1f deg)", x->speed,
+                                  x->tilt * 180.0 / AMIGO_PI, slope_deg(x));
             x->touched = 1;
             break;
         case AMIGO_SEQ_COAST: o.asmc_reset = 1; break;
@@ -795,11 +905,21 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
             if (P->upright_mode == 1) { amigo_upright_reset(&P->upright, &x->ups[0]); amigo_upright_reset(&P->upright, &x->ups[1]); }
             x->touched = 0;
             x->st.uprighting_events++;
-            if (!(x->liftoff_dur > 0)) x->liftoff_dur = 60.0;
+            emit(x, "up-righting %zu: tilt %.1f deg, %s", x->st.uprighting_events, x->tilt * 180.0 / AMIGO_PI,
+                 x->in_contact ? "in contact" : "airborne");
             x->liftoff_active = x->in_contact; /* a retry while still airborne fires no new lift-off */
             x->liftoff_t0 = t;
             x->liftoffs = x->in_contact ? 0 : 1;
             x->land_stage = 0; x->braking = 0; x->brake_events = 0; x->trims = 0;
+            x->up_phase = 0; x->up_burning = 0;
+            if (P->upright_mode == 0) {
+                if (x->in_contact) {
+                    x->liftoff_dur = up_liftoff_size(x);
+                    emit(x, "up-righting lift-off %.0f s along the tipped body z", x->liftoff_dur);
+                } else {
+                    up_fall_start(x);
+                }
+            }
             o.asmc_reset = 1;
             break;
         case AMIGO_SEQ_SCIENCE: on_landed(x); break;
@@ -852,14 +972,17 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
                 x->liftoff_active = 1;
                 x->liftoff_t0 = t;
                 x->touched = 0; x->land_stage = 0; x->braking = 0; x->brake_events = 0; x->trims = 0;
-                emit(x, "down again before the %s: lift-off %d",
-                     x->so.state == AMIGO_SEQ_ORIENT ? "launch turn" : "up-righting", x->liftoffs + 1);
+                x->up_phase = 0; x->up_burning = 0;
+                if (x->so.state == AMIGO_SEQ_UPRIGHT) x->liftoff_dur = up_liftoff_size(x);
+                emit(x, "down again before the %s: lift-off %d (tilt %.1f deg)",
+                     x->so.state == AMIGO_SEQ_ORIENT ? "launch turn" : "up-righting", x->liftoffs + 1,
+                     x->tilt * 180.0 / AMIGO_PI);
             }
             if (x->liftoff_active && t - x->liftoff_t0 >= x->liftoff_dur - 1e-9) {
                 x->liftoff_active = 0;
                 x->liftoff_end_t = t;
                 x->liftoffs++;
-                if (x->so.state == AMIGO_SEQ_UPRIGHT) up_brake_target(x);
+                if (x->so.state == AMIGO_SEQ_UPRIGHT) { up_fall_start(x); o.asmc_reset = 1; }
             }
             if (x->liftoff_active) { o.mode = AMIGO_ACTUATORS_MODE_HOP_BURN; break; }
             /* re-plan every 30 s while turning, every replan_near_s once the attitude is within twice
@@ -868,17 +991,22 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
             const double per = x->att_err < 2.0 * P->seq.orient_tol_rad ? P->replan_near_s : 30.0;
             if (x->so.state == AMIGO_SEQ_ORIENT && !x->in_contact && t - x->t_replan >= per - 1e-9) replan_orient(x);
         }
-        /* up-righting pop-up (mode 0) after its lift-off: the tipped lift-off leaves a horizontal velocity
-         * (a_T t_l sin(tilt)), and a robot falling back with it tips again. Its descent is the hop's landing
-         * (below, brake_now): stage 0 brakes the velocity once the robot falls, with the attitude fixed at
-         * the lift-off's end (up_brake_target: 25 deg against the horizontal velocity; a target chased
-         * step by step keeps the chip firing, and its +z thrust, close to the weight, holds the robot up),
-         * then stage 1, the vertical descent along the local vertical to touchdown at ~1 mm/s. Once down
-         * the chip stays quiet (touched), as after a hop's touchdown; the sequencer's attempt clock runs
-         * from that contact (sequencer.h). */
+        /* up-righting pop-up (mode 0) after its lift-off (up_liftoff_size above): the cancel phase, then
+         * the hop's landing (brake_now: stage 0 against the velocity, stage 1 the vertical descent to
+         * ~1 mm/s). Once down the chip stays quiet (touched), as after a hop's touchdown; the sequencer's
+         * attempt clock runs from that contact (sequencer.h). */
         const int up_fall = x->so.state == AMIGO_SEQ_UPRIGHT && P->upright_mode == 0 && !x->liftoff_active && x->liftoffs > 0;
+        if (up_fall && x->in_contact && !x->touched)
+            emit(x, "up-righting pop-up down at %.4f m/s, %.1f deg from the local normal (slope %.1f deg)", x->speed,
+                 x->tilt * 180.0 / AMIGO_PI, slope_deg(x));
         if (up_fall && x->in_contact) x->touched = 1;
-        const int landing = (x->so.state == AMIGO_SEQ_COAST && x->leg_valid) || up_fall;
+        if (up_fall && !x->touched && x->up_phase == 1) {
+            int rs = 0;
+            const int fire = up_cancel_step(x, &rs);
+            if (rs) o.asmc_reset = 1;
+            if (fire) { o.mode = AMIGO_ACTUATORS_MODE_HOP_BURN; break; }
+        }
+        const int landing = (x->so.state == AMIGO_SEQ_COAST && x->leg_valid) || (up_fall && x->up_phase == 2);
         if (landing && !x->touched && brake_now(x)) {
             o.mode = AMIGO_ACTUATORS_MODE_HOP_BURN;
             if (!x->braking && x->brake_events < 2 * (x->land_stage + 1))
@@ -888,7 +1016,7 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
             x->braking = 1;
             break;
         }
-        if (x->braking && (x->so.state == AMIGO_SEQ_COAST || up_fall)) {
+        if (x->braking && (x->so.state == AMIGO_SEQ_COAST || (up_fall && x->up_phase == 2))) {
             x->braking = 0;
             amigo_surface_point sp;
             double q_loc[4];

@@ -19,6 +19,17 @@
  *   target tilt against the velocity takes some of it back); 2.5 m adds the re-targeting and hover
  *   residuals. A sign error in the braking, the burn direction or the hover geometry misses by metres
  *   to tens of metres (the former aim at the rest point, cut by the hover stop, missed by 6 m here).
+ * - Up-righting pop-up (upright_mode 0) in the same plant with a tipping ground: the first touchdown comes to
+ *   rest tipped (body +z 40 deg from the facet normal, the rest on a cube edge and the sphere), and any
+ *   touchdown sliding faster than 1 cm/s across the ground also rests tipped (in the full dynamics a
+ *   cube landing at 1.6-3 cm/s sideways tipped over again; this plant's hop landings slide at <= 5 mm/s). The executive must right the robot with
+ *   ONE pop-up (no second tipped rest: the lift-off along the tipped body +z throws the robot sideways at
+ *   3-4 cm/s, which the pop-up must cancel before touchdown) and still reach the site (correction hops
+ *   allowed). The plant's attitude loop turns at 4.5e-3 rad/s here, the ASMC's mean rate measured in
+ *   the full dynamics on this manoeuvre (1.36 rad in 300 s, itokawa_figure9); the pop-up is sized for a
+ *   700 s flight because this plant has no chip thrust while turning (in the full dynamics the chip's +z
+ *   thrust lengthens the flight: the 350 s default). The former pop-up (no cancel) came down at
+ *   1.6 cm/s sideways and tipped again.
  * - Negative statuses of every public function (NULL, NaN, out-of-range parameters, too many sites).
  */
 #include <check.h>
@@ -119,10 +130,59 @@ static void settle_flat(double q[4], const double n[3])
     memcpy(q, qn, sizeof qn);
 }
 
-/* the simple plant described in the file header; returns the final state */
+/* options and records of the plant (file header) */
+typedef struct plant {
+    double slew_radps;     /* [rad/s] attitude loop rate */
+    int tip_landing;       /* [-] the touchdown (1-based) that comes to rest tipped, 0: none */
+    double tip_rad;        /* [rad] tipped rest: body +z this far from the facet normal */
+    double tip_speed_mps;  /* [m/s] a touchdown sliding faster than this also rests tipped, 0: never */
+    int touchdowns;        /* out: touchdowns (contact 0 -> 1) */
+    int tipped_rests;      /* out: touchdowns that came to rest tipped */
+    double max_vt_mps;     /* out: [m/s] largest tangential touchdown speed after the first tipped rest */
+} plant;
+
+/* a tipped rest: body +z turned (in the plane of z and n) to lie ang from n */
+static void settle_tipped(double q[4], const double n[3], double ang)
+{
+    double zB[3] = { 0, 0, 1 }, z[3], ax[3], t[3], zt[3];
+    amigo_q_rotate(z, q, zB);
+    amigo_v3_cross(ax, n, z);
+    if (!(amigo_v3_normalize(ax) > 1e-6)) {
+        double ex[3] = { 1, 0, 0 };
+        amigo_v3_cross(ax, n, ex);
+        amigo_v3_normalize(ax);
+    }
+    amigo_v3_cross(t, ax, n); /* unit, along z's tangential part */
+    for (int k = 0; k < 3; ++k) zt[k] = cos(ang) * n[k] + sin(ang) * t[k];
+    double c[3];
+    amigo_v3_cross(c, z, zt);
+    double s = amigo_v3_norm(c), cc = amigo_v3_dot(z, zt);
+    if (!(s > 1e-12)) return;
+    double a = atan2(s, cc), qr[4], qn[4];
+    amigo_v3_scale(c, sin(0.5 * a) / s, c);
+    qr[0] = c[0]; qr[1] = c[1]; qr[2] = c[2]; qr[3] = cos(0.5 * a);
+    amigo_q_mul(qn, qr, q);
+    amigo_q_normalize(qn);
+    memcpy(q, qn, sizeof qn);
+}
+
+static amigo_seq_state_id fly_plant(const world *w, const amigo_hopexec_params *p, size_t n_sites, double sites[][3],
+                                    const double start[3], double t_max, amigo_hopexec_stats *stats, plant *pl);
+
+/* the simple plant described in the file header (flat rests, the executive's slew rate); the final state */
 static amigo_seq_state_id fly(const world *w, const amigo_hopexec_params *p, size_t n_sites, double sites[][3],
                               const double start[3], double t_max, amigo_hopexec_stats *stats)
 {
+    plant pl;
+    memset(&pl, 0, sizeof pl);
+    pl.slew_radps = SLEW_RATE_RADPS;
+    return fly_plant(w, p, n_sites, sites, start, t_max, stats, &pl);
+}
+
+static amigo_seq_state_id fly_plant(const world *w, const amigo_hopexec_params *p, size_t n_sites, double sites[][3],
+                                    const double start[3], double t_max, amigo_hopexec_stats *stats, plant *pl)
+{
+    int tipped = 0;
     amigo_hopexec *x = NULL;
     ck_assert_int_eq(amigo_hopexec_create(p, &w->hw, n_sites, (const double(*)[3])sites, &x), AMIGO_OK);
     n_events = 0;
@@ -158,7 +218,7 @@ static amigo_seq_state_id fly(const world *w, const amigo_hopexec_params *p, siz
         if (state == AMIGO_SEQ_DONE || state == AMIGO_SEQ_FAULT) break;
         if (o.attitude_active) {
             ck_assert(o.have_target);
-            slew(q, o.q_AT, SLEW_RATE_RADPS * p->dt_s); /* rate-limited ideal attitude loop */
+            slew(q, o.q_AT, pl->slew_radps * p->dt_s); /* rate-limited ideal attitude loop */
         }
         seen = 0;
         const int burn = o.mode == AMIGO_ACTUATORS_MODE_HOP_BURN;
@@ -178,9 +238,22 @@ static amigo_seq_state_id fly(const world *w, const amigo_hopexec_params *p, siz
             if (burn) propellant -= 8.0 * 30e-6 / (60.0 * 9.80665) * h;
             ck_assert_int_eq(amigo_surface_closest(w->b, r, &sp), AMIGO_OK);
             if (sp.signed_distance_m <= p->h_rest_m) {
+                if (!contact) { /* touchdown: tipped rest when forced or sliding too fast */
+                    double vt[3];
+                    amigo_v3_axpy(vt, v, -amigo_v3_dot(v, sp.n_A), sp.n_A);
+                    const double vtn = amigo_v3_norm(vt);
+                    pl->touchdowns++;
+                    if (pl->tipped_rests > 0) pl->max_vt_mps = fmax(pl->max_vt_mps, vtn);
+                    tipped = pl->touchdowns == pl->tip_landing || (pl->tip_speed_mps > 0 && vtn > pl->tip_speed_mps);
+                    if (tipped) pl->tipped_rests++;
+                    if (getenv("HOPEXEC_TEST_VERBOSE")) fprintf(stderr, "  touchdown %d at %.1f s: tangential %.4f m/s%s\n", pl->touchdowns, t, vtn, tipped ? ", tipped" : "");
+                }
                 amigo_v3_axpy(r, sp.p_PO_A_m, p->h_rest_m, sp.n_A);
                 if (amigo_v3_dot(v, sp.n_A) < 0 || !burn) amigo_v3_set(v, 0, 0, 0);
-                if (!burn) settle_flat(q, sp.n_A);
+                if (!burn) {
+                    if (tipped) settle_tipped(q, sp.n_A, pl->tip_rad);
+                    else settle_flat(q, sp.n_A);
+                }
                 contact = 1;
                 seen = 1;
             } else {
@@ -269,6 +342,36 @@ START_TEST(test_long_leg_is_split)
 }
 END_TEST
 
+START_TEST(test_upright_popup_tipped_landing)
+{
+    /* the first landing rests tipped, sliding touchdowns (> 1 cm/s) tip again: one pop-up must right
+     * the robot (no second tipped rest) and the site must still be reached (header) */
+    world w;
+    world_load(&w);
+    amigo_hopexec_params p = test_params();
+    p.seq.tilt_ok_rad = 0.35;   /* the scenarios' upright_ok_rad */
+    p.upright_flight_s = 700.0; /* no chip thrust in this plant while turning (header) */
+    double start[3] = { 60.0, 20.0, 200.0 }, site[1][3] = { { 80.0, 25.0, 200.0 } };
+    project(&w, 1, site);
+    plant pl;
+    memset(&pl, 0, sizeof pl);
+    pl.slew_radps = 4.5e-3;
+    pl.tip_landing = 1;
+    pl.tip_rad = 40.0 * AMIGO_PI / 180.0;
+    pl.tip_speed_mps = 1e-2;
+    amigo_hopexec_stats st;
+    amigo_seq_state_id s = fly_plant(&w, &p, 1, site, start, 60000.0, &st, &pl);
+    ck_assert_int_eq(pl.tipped_rests, 1);          /* the forced one only */
+    ck_assert_int_ge(pl.touchdowns, 2);             /* the pop-up came down */
+    ck_assert_double_le(pl.max_vt_mps, pl.tip_speed_mps);
+    ck_assert_uint_eq(st.uprighting_events, 1);
+    ck_assert_int_eq(s, AMIGO_SEQ_DONE);
+    ck_assert_uint_eq(st.sites_reached, 1);
+    ck_assert(!st.failed);
+    world_free(&w);
+}
+END_TEST
+
 START_TEST(test_params_validate)
 {
     ck_assert_int_eq(amigo_hopexec_params_validate(NULL), AMIGO_ERR_NULL);
@@ -287,6 +390,15 @@ START_TEST(test_params_validate)
     q = p; q.gravity_refresh_m = -1; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
     q = p; q.site_tolerance_m = 0; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
     q = p; q.seq.orient_tol_rad = -1; ck_assert_int_lt(amigo_hopexec_params_validate(&q), 0);
+    q = p; q.upright_flight_s = NAN; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_NONFINITE);
+    q = p; q.upright_flight_s = 0; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.upright_liftoff_max_s = 5.0; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.upright_cancel_rad = 0; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.upright_cancel_rad = 0.5 * AMIGO_PI; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.upright_align_rad = 0; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.upright_cancel_mps = -1e-3; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.upright_cancel_reaims = -1; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.upright_cancel_mps = INFINITY; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_NONFINITE);
 }
 END_TEST
 
@@ -414,6 +526,7 @@ int main(void)
     tcase_add_test(tc, test_two_site_route_hover_aim);
     tcase_add_test(tc, test_two_site_route_default);
     tcase_add_test(tc, test_long_leg_is_split);
+    tcase_add_test(tc, test_upright_popup_tipped_landing);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

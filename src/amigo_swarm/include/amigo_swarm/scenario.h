@@ -123,6 +123,11 @@ typedef struct amigo_scenario_params {
     int max_correction_hops;  /**< [-] extra hops toward a missed site, >= 0 (default 2) */
     double site_surface_tol_m;/**< [m] a site must lie within this of the surface, > 0 (default 5) */
     double upright_tilt_rad;  /**< [rad] at rest, tipped when body z is further than this from the normal (default 0.6) */
+    double upright_ok_rad;    /**< [rad] an up-righting is done when the robot rests within this of the normal, in
+                                   (0, upright_tilt_rad] (default 0.35 = 20 deg: a robot resting upright on its
+                                   four corners on the rough mesh shows 5-17 deg to the closest facet's normal,
+                                   a tipped one, on a cube edge and the sphere, 38-50 deg; the former 0.1 rad
+                                   lifted upright robots off again) */
     double csv_every_s;       /**< [s] CSV sample period, >= dt (default 5) */
     int upright_mode;         /**< [-] 0: pop-up glue (lift-off along body +z, ASMC in flight); 1: the
                                    up-righting controller of amigo_gnc/upright.h (eq 47) on both chip

@@ -851,7 +851,7 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         r->sqp = amigo_seq_params_default();
         r->sqp.science_dwell_s = P->dwell_s;
         r->sqp.tilt_max_rad = P->upright_tilt_rad;
-        r->sqp.tilt_ok_rad = fmin(r->sqp.tilt_ok_rad, P->upright_tilt_rad);
+        r->sqp.tilt_ok_rad = P->upright_ok_rad; /* scenario.h: 0.35 rad by default (was min(0.1, tilt_max)) */
         /* gravity and world */
         st = gcache_init(&r->gc, w->grav, P->gravity_refresh_m);
         if (st < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, st, "mission: robot %s gravity cache", sr->name); }

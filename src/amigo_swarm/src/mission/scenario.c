@@ -47,6 +47,7 @@ amigo_scenario_params amigo_scenario_params_default(void)
     p.max_correction_hops = 2;
     p.site_surface_tol_m = 5.0;
     p.upright_tilt_rad = 0.6;
+    p.upright_ok_rad = 0.35;
     p.csv_every_s = 5.0;
     p.upright_mode = 0;
     p.navigation = AMIGO_SCENARIO_NAV_TRUTH;
@@ -84,7 +85,7 @@ static const key_def PARAM_KEYS[] = {
     PD(dwell_s), PD(popup_apex_s), PD(tof_factor), PD(cone_rad), PD(max_hop_m), PD(escape_fraction),
     PD(site_tolerance_m),
     { "max_correction_hops", K_INT, offsetof(amigo_scenario_params, max_correction_hops) },
-    PD(site_surface_tol_m), PD(upright_tilt_rad), PD(csv_every_s),
+    PD(site_surface_tol_m), PD(upright_tilt_rad), PD(upright_ok_rad), PD(csv_every_s),
     { "upright_mode", K_INT, offsetof(amigo_scenario_params, upright_mode) },
     { "navigation", K_ENUM, offsetof(amigo_scenario_params, navigation) },
     { "assignment_cost", K_ENUM, offsetof(amigo_scenario_params, assignment_cost) },
@@ -126,7 +127,8 @@ amigo_status amigo_scenario_validate(const amigo_scenario *sc, amigo_errbuf *e)
                              &p->thrust_n, &p->isp_s, &p->propellant_kg, &p->dt_s, &p->h_flight_s,
                              &p->h_contact_s, &p->gravity_refresh_m, &p->t_max_s, &p->dwell_s, &p->popup_apex_s,
                              &p->tof_factor, &p->cone_rad, &p->max_hop_m, &p->escape_fraction,
-                             &p->site_tolerance_m, &p->site_surface_tol_m, &p->upright_tilt_rad, &p->csv_every_s };
+                             &p->site_tolerance_m, &p->site_surface_tol_m, &p->upright_tilt_rad, &p->upright_ok_rad,
+                             &p->csv_every_s };
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; ++i)
         if (!isfinite(*vals[i])) return bad(e, "params", "(a value)", "must be finite");
     if (!(p->K_cube_npm > 0)) return bad(e, "params", "K_cube_npm", "must be > 0");
@@ -156,6 +158,8 @@ amigo_status amigo_scenario_validate(const amigo_scenario *sc, amigo_errbuf *e)
     if (!(p->site_surface_tol_m > 0)) return bad(e, "params", "site_surface_tol_m", "must be > 0");
     if (!(p->upright_tilt_rad > 0 && p->upright_tilt_rad < AMIGO_PI))
         return bad(e, "params", "upright_tilt_rad", "must be in (0, pi)");
+    if (!(p->upright_ok_rad > 0 && p->upright_ok_rad <= p->upright_tilt_rad))
+        return bad(e, "params", "upright_ok_rad", "must be in (0, upright_tilt_rad]");
     if (!(p->csv_every_s >= p->dt_s)) return bad(e, "params", "csv_every_s", "must be >= dt_s");
     if (p->upright_mode != 0 && p->upright_mode != 1) return bad(e, "params", "upright_mode", "must be 0 or 1");
     if (p->navigation != AMIGO_SCENARIO_NAV_TRUTH && p->navigation != AMIGO_SCENARIO_NAV_TRACKING)
