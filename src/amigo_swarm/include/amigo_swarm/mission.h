@@ -46,10 +46,13 @@
  *   with gravity, no drift on a slope), tilted toward -v by <= 15 deg above 3 m and 3 deg below, and a
  *   final braking burn holds the descent at ~1 mm/s to touchdown. After the first touchdown the chip
  *   stays quiet (its thrust, up to 60 uN, is close to the weight). Up-righting (sequencer UPRIGHT):
- *   params.upright_mode 0 (default) is the runner's glue: a lift-off along the current body +z, the
- *   ASMC in flight, and the fall landed like a hop (stage 0: a brake with the attitude fixed at the
- *   lift-off's end, 25 deg against the horizontal velocity the tipped lift-off left; stage 1: the
- *   vertical descent), settle again; the attempt's clock runs from the last contact (sequencer.h); 1 uses amigo_gnc/upright.h (eq 47) on
+ *   params.upright_mode 0 (default) is the runner's glue (amigo_gnc hopexec.c "Up-righting pop-up"): a
+ *   lift-off along the tipped body +z sized for a ~350 s ballistic flight, then a pulsed all-nozzle burn
+ *   with the attitude at the local vertical tilted 50 deg against the horizontal velocity the tipped
+ *   lift-off left (2-4 cm/s; falling back with it tips the robot again) until it is below 1 mm/s, then
+ *   the fall landed like a hop (stage 0 against the velocity, stage 1 the vertical descent), settle
+ *   again; done when at rest within params.upright_ok_rad (0.35 rad) of the normal; the attempt's clock
+ *   runs from the last contact (sequencer.h); 1 uses amigo_gnc/upright.h (eq 47) on
  *   both chip axes while in contact (amigo_upright_input_from_3d), the ASMC in flight.
  * - Sleeping (Box2D style): a robot at rest in SCIENCE or DONE is not integrated (its state is an
  *   equilibrium in asteroid_fixed); it wakes when a burn is commanded.

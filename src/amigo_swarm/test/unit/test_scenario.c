@@ -92,6 +92,7 @@ START_TEST(good_scenario_round_trip)
     amigo_scenario_params d = amigo_scenario_params_default();
     ck_assert(SC.params.dwell_s == d.dwell_s);
     ck_assert(SC.params.thrust_n == d.thrust_n);
+    ck_assert(d.upright_ok_rad == 0.35 && SC.params.upright_ok_rad == d.upright_ok_rad); /* scenario.h default */
 }
 END_TEST
 
@@ -178,6 +179,9 @@ START_TEST(out_of_range)
     expect_fail(BODY ROBOT "dispersions:\n  inertia_frac: 1.5\n", AMIGO_ERR_PARAM, "dispersions: inertia_frac", NULL, NULL);
     expect_fail(BODY ROBOT "params:\n  cone_rad: 2\n", AMIGO_ERR_PARAM, "cone_rad", NULL, NULL);
     expect_fail(BODY ROBOT "params:\n  upright_mode: 2\n", AMIGO_ERR_PARAM, "upright_mode", "0 or 1", NULL);
+    expect_fail(BODY ROBOT "params:\n  upright_ok_rad: 0.7\n", AMIGO_ERR_PARAM, "upright_ok_rad",
+                "(0, upright_tilt_rad]", NULL); /* above the default upright_tilt_rad 0.6 */
+    expect_fail(BODY ROBOT "params:\n  upright_ok_rad: 0\n", AMIGO_ERR_PARAM, "upright_ok_rad", NULL, NULL);
     expect_fail("body:\n  name: cube\n  shape: cube.obj\n  gm_m3s2: -1\n  period_s: 3600\n" ROBOT, AMIGO_ERR_PARAM,
                 "body.gm_m3s2", "> 0", NULL);
 }
