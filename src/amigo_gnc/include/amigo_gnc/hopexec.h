@@ -117,6 +117,12 @@ typedef struct amigo_hopexec_params {
                                         the first one when above 3 upright_cancel_mps, >= 0; default 0 (the
                                         chip's thrust during the new turn adds ~1 cm/s: 2 re-aims took a
                                         5 mm/s residual to 27 mm/s in default_swarm) */
+    int touchdown_attitude_off;    /**< [-] 1 = no attitude control at all (chip and wheel) after the first
+                                        touchdown of a landing until the next lift-off (default): the wheel's
+                                        flight momentum (~6e-5 N m s), dumped by the ASMC at up to 1.1e-5 N m
+                                        into a robot resting on an edge, rolled it over (itokawa_figure9:
+                                        2 up-rightings -> 0, default_swarm amigo2: 1 -> 0); 0 = the chip's
+                                        x/y quiet, the wheel working (the former behaviour) */
 } amigo_hopexec_params;
 
 /** What the robot senses at the start of a step (SI, frames as named). */
@@ -188,7 +194,7 @@ typedef struct amigo_hopexec amigo_hopexec;
 /** Defaults (the batch runner's scenario defaults, amigo_swarm scenario.h): sequencer/upright defaults,
  *  dt 0.5 s, max hop 80 m, cone 0.7 rad, escape fraction 0.7, tof factor 2, pop-up apex 300 s, site
  *  tolerance 5 m, 2 corrections, pop-up up-righting, refresh 0.5 m, hover 10 m (arc aimed at the rest point), ORIENT re-plan every 30 s, up-righting pop-up flight 350 s
- *  (lift-off <= 250 s), cancel tilt 50 deg, alignment 0.1 rad, cancelled below 1 mm/s (no re-aim); h_rest_m and a_T_mps2 must be set
+ *  (lift-off <= 250 s), cancel tilt 50 deg, alignment 0.1 rad, cancelled below 1 mm/s (no re-aim), attitude control off after a touchdown; h_rest_m and a_T_mps2 must be set
  *  by the caller (0 here: invalid). */
 amigo_hopexec_params amigo_hopexec_params_default(void);
 

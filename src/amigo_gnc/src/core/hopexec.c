@@ -298,6 +298,7 @@ amigo_hopexec_params amigo_hopexec_params_default(void)
     p.upright_align_rad = 0.1;
     p.upright_cancel_mps = 1e-3;
     p.upright_cancel_reaims = 0;
+    p.touchdown_attitude_off = 1;
     return p;
 }
 
@@ -313,7 +314,7 @@ amigo_status amigo_hopexec_params_validate(const amigo_hopexec_params *p)
     if (!(p->replan_near_s > 0)) return AMIGO_ERR_PARAM;
     if (!(p->upright_flight_s > 0) || !(p->upright_liftoff_max_s >= 10.0) || !(p->upright_cancel_rad > 0) ||
         !(p->upright_cancel_rad < 0.5 * AMIGO_PI) || !(p->upright_align_rad > 0) || !(p->upright_cancel_mps > 0) ||
-        p->upright_cancel_reaims < 0)
+        p->upright_cancel_reaims < 0 || (p->touchdown_attitude_off != 0 && p->touchdown_attitude_off != 1))
         return AMIGO_ERR_PARAM;
     if (!(p->dt_s > 0) || !(p->h_rest_m > 0) || !(p->a_T_mps2 > 0) || !(p->max_hop_m > 0)) return AMIGO_ERR_PARAM;
     if (!(p->cone_rad > 0 && p->cone_rad <= 0.5 * AMIGO_PI)) return AMIGO_ERR_PARAM;
@@ -1066,12 +1067,19 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
         memcpy(o.q_AT, q_tgt, sizeof o.q_AT);
         o.have_target = 1;
     }
+    /* after the first touchdown of a landing (hop or up-righting pop-up) no attitude control at all when
+     * touchdown_attitude_off (default): the reaction wheel stores up to ~6e-5 N m s in flight (2.6 rad/s),
+     * and the ASMC, fighting the contact's rates in the bounces, dumped it into the body at up to 1.1e-5
+     * N m (7x the chip's torque) while the robot sat on an edge: itokawa_figure9's second hop touched down
+     * at 1.5 mm/s, 9.5 deg from the normal, and rolled over onto its sphere in 300 s (body rate growing
+     * at 1e-4 rad/s^2); default_swarm's amigo2 likewise. Without it neither tips (0 up-rightings). */
+    if (want_att && x->touched && P->touchdown_attitude_off) want_att = 0;
     if (want_att && q_tgt && !x->in_contact) {
         o.attitude_active = 1;
         o.mode = AMIGO_ACTUATORS_MODE_ATTITUDE;
-        /* after the first touchdown of a hop the chip stays quiet unless the robot risks landing
-         * tipped: its +z thrust (up to 60 uN) is close to the robot's weight (40-90 uN) and would
-         * prolong the bounces; the wheel keeps working */
+        /* after the first touchdown of a hop the chip stays quiet (touchdown_attitude_off 0: the wheel keeps
+         * working): its +z thrust (up to 60 uN) is close to the robot's weight (40-90 uN) and would
+         * prolong the bounces */
         o.xy_quiet = x->touched;
     }
     o.state = x->so.state;

@@ -397,6 +397,7 @@ START_TEST(test_params_validate)
     q = p; q.upright_cancel_rad = 0.5 * AMIGO_PI; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
     q = p; q.upright_align_rad = 0; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
     q = p; q.upright_cancel_mps = -1e-3; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
+    q = p; q.touchdown_attitude_off = 2; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
     q = p; q.upright_cancel_reaims = -1; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_PARAM);
     q = p; q.upright_cancel_mps = INFINITY; ck_assert_int_eq(amigo_hopexec_params_validate(&q), AMIGO_ERR_NONFINITE);
 }
