@@ -6,5 +6,6 @@
 # along body +z while turning, so every radian turned before the burn and back to the site frame after it
 # adds velocity error. A narrower cone (steeper, longer hops) keeps both turns short.
 planner_cone_half_angle_rad: 0.2
-# [m] the robots start at rest this far above the surface (lowest cube corner), upright
-start_clearance_m: 0.002
+# [m] the robots start at rest this far above the surface (lowest cube corner), upright (5 mm: the batch
+# runner's start, amigo_swarm mission.c)
+start_clearance_m: 0.005

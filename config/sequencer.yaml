@@ -1,10 +1,15 @@
-# Hop sequencer node parameters (src/amigo_gnc/src/ros/sequencer_node.cpp), SI. The state machine's
-# thresholds (~sequencer/, every field of amigo_seq_params, amigo_gnc/sequencer.h) are the core's stated
-# defaults except where noted; the robot's route comes from the scenario (launch/scenario_launch.py writes
-# ~route/sites_m), the propellant load from config/actuators.yaml (~actuators).
+# Hop sequencer node parameters (src/amigo_gnc/src/ros/sequencer_node.cpp: a shim over the on-board hop
+# executive, amigo_gnc hopexec.h, the same core as the batch runner ./amigo sim), SI. Every key is required.
+# The values are the batch runner's defaults (amigo_swarm scenario.c amigo_scenario_params_default and
+# mission.c: amigo_seq_params_default / amigo_upright_params_default with the scenario's overrides), so
+# that the graph flies what ./amigo sim flies; launch/scenario_launch.py writes a scenario's params over
+# them. Not here: the route (~route/sites_m, from the scenario), the propellant load, thrust and torque
+# levels (~actuators, config/actuators.yaml), the rest height and the robot's mass (its URDF,
+# robot_description: h_rest_m = -min corner z, burn acceleration = 8 thrust_n / mass).
+
+# the state machine's thresholds and timers (amigo_seq_params, amigo_gnc/sequencer.h): the core's defaults
 sequencer:
-  plan_timeout_s: 600.0         # [s] sim time; the plan_hop call blocks this node while the sim runs on
-                                # (at 50x real time a 2 s planner call is 100 s of sim time; core default 60)
+  plan_timeout_s: 60.0          # [s] (the executive plans within one step)
   orient_tol_rad: 0.05          # [rad] launch attitude error to start the burn
   orient_rate_tol_radps: 5.0e-4 # [rad/s]
   orient_hold_s: 10.0           # [s]
@@ -14,28 +19,55 @@ sequencer:
   rest_speed_mps: 1.0e-3        # [m/s] at rest below this ...
   rest_rate_radps: 1.0e-3       # [rad/s] ... and this
   settle_hold_s: 30.0           # [s] rest confirmed after this
-  tilt_max_rad: 0.35            # [rad] up-right above this tilt (20 deg)
-  tilt_ok_rad: 0.1              # [rad] up-righting done below this
-  upright_timeout_s: 600.0      # [s] per attempt
+  tilt_max_rad: 0.6             # [rad] up-right above this tilt (the scenario's params.upright_tilt_rad)
+  tilt_ok_rad: 0.1              # [rad] up-righting done below this (min(0.1, upright_tilt_rad))
+  upright_timeout_s: 600.0      # [s] per attempt, from the entry or the last step out of contact
+  upright_airborne_max_s: 3600.0 # [s] an attempt also ends after this long out of contact
   upright_max_attempts: 3
-  science_dwell_s: 600.0        # [s] (the scenario's params.dwell_s overrides)
+  science_dwell_s: 600.0        # [s] (the scenario's params.dwell_s)
   propellant_reserve_kg: 5.0e-4 # [kg] no new hop below this
-  # [s] lift-off burn (all 8 nozzles along the current body +z) opening ORIENT / UPRIGHT when the robot
-  # rests on the ground (it cannot turn there: chip torque 1.5e-6 N m < gravity moment about a cube edge
-  # ~3e-6 N m on Itokawa). 40 s at 8 x 30 uN on 1.06 kg against ~6e-5 m/s^2 gives ~7 mm/s up, ~0.5 m of
-  # climb and ~4 min of free flight for the ASMC to turn (0.2 rad, the graph's planner cone, takes ~120 s
-  # bang-bang). Longer lift-offs start the burn higher above the surface than planned (overshoot).
-  liftoff_burn_s: 40.0
-  # 1: thrusters and wheel off in TOUCHDOWN and in COAST after a bounce (the chip's torque nozzles push
-  # along body +z with 30-60 uN, close to the weight: firing them while bouncing makes the robot skip away)
-  quiet_after_touchdown: 1
-  # 1: hold the launch attitude in COAST (no turn to the site frame in flight): turning fires single
-  # nozzles, 30-60 uN along body +z against a ~6e-5 N weight, which lengthened an 8 m hop to ~15 m in the
-  # graph; the robot lands tilted by at most the planner cone (config/scenario_graph.yaml)
-  coast_hold_launch: 1
-# [s] sim-time period of the state machine (= the control period of config/asmc.yaml)
-step_period_s: 0.5
+  liftoff_burn_s: 0.0           # [s] 0: the executive sizes its own lift-off (hopexec/popup_apex_s)
+  quiet_after_touchdown: 0      # the executive gates the chip itself (attitude_gate xy_quiet)
+  coast_hold_launch: 0
+# the executive's own (amigo_hopexec_params; the scenario's params of the same names)
+hopexec:
+  dt_s: 0.5                     # [s] step period (sim time) = control = valve period
+  max_hop_m: 80.0               # [m] legs longer than this are split into equal hops
+  cone_rad: 0.7                 # [rad] max angle of the burn from the launch normal
+  escape_fraction: 0.7          # [-] burn-end speed limit as a fraction of the local escape speed
+  tof_factor: 2.0               # [-] nominal coast f sqrt(2 D / g)
+  popup_apex_s: 300.0           # [s] the lift-off's apex this long after its start
+  site_tolerance_m: 5.0         # [m] a site is reached when the robot rests within this
+  max_correction_hops: 2        # [-] correction hops per site before moving on
+  upright_mode: 0               # 0 = pop-up (lift-off + braked fall), 1 = eq 47 in contact (upright.h)
+  gravity_refresh_m: 0.5        # [m] re-anchoring distance of the executive's linearised field
+  hover_height_m: 10.0          # [m] stage-0 braking ends this high above the rest height
+  replan_near_s: 30.0           # [s] ORIENT re-plan period once the attitude is near the launch attitude
+  aim_at_hover: 0               # 1 = the arc aims at the hover point over the site, 0 = at the rest point
+# eq 47 up-righting controller (amigo_upright_params, upright.h defaults; used with upright_mode 1). The
+# torque levels and the force of a nozzle come from ~actuators, the period from hopexec/dt_s.
+upright:
+  k1: 0.02                      # [1/s]
+  tau: 1.0e-2                   # [N m s]
+  sigma: 1.5e-7                 # [N m]
+  beta: 1.5                     # [-]
+  p: 1.0e-6                     # [-]
+  k2_0: 1.0e-2
+  k3_0: 1.0e-6
+  k2_max: 2.0e-2
+  k3_max: 5.0e-6
+  x_ref_m: 0.0                  # [m]
+  y_c1_ref_m: 0.0               # [m]
+  tol_theta_rad: 0.02           # [rad]
+  tol_rate_radps: 2.0e-4        # [rad/s]
+  lift_tilt_rad: 0.35           # [rad]
+  v_lift_mps: 1.5e-3            # [m/s]
+  v_descent_max_mps: 7.0e-4     # [m/s]
+  air_height_m: 1.0e-3          # [m]
+  lean_gain_radpmps: 30.0       # [rad/(m/s)]
+  lean_max_rad: 0.3             # [rad]
 # [s] odometry / contact older than this (sim time): no step, no commands (the bridge's watchdog acts)
 odom_timeout_s: 2.0
-# [s] time of flight asked of the planner per leg; 0 = least propellant
-plan_tof_s: 0.0
+# [s] wall time the node waits for an executive step before it holds the last command and publishes the
+# step's result at the next grid step (steps that plan take tens of ms: docs/ros_api.md)
+step_wait_wall_s: 0.02

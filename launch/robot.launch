@@ -5,6 +5,7 @@
 <launch>
   <arg name="robot" default="amigo_1"/>
   <arg name="body" default="itokawa"/>
+  <arg name="gravity_body" default="$(arg body)" doc="bodies.h mesh of the sequencer's gravity model (the batch runner's gravity_shape)"/>
   <arg name="overrides" default="" doc="optional YAML loaded last into the robot's namespace: keys per node
        (actuator_bridge, attitude_controller, hop_planner, sequencer: route/sites_m, sequencer/*, ...)"/>
   <group ns="$(arg robot)">
@@ -24,9 +25,11 @@
       <rosparam file="$(find amigo)/config/actuators.yaml" command="load" ns="actuators"/>
       <rosparam file="$(find amigo)/config/planner.yaml" command="load" ns="planner"/>
     </node>
-    <!-- hop sequencer: without ~route/sites_m (overrides) it only reports IDLE on robot_status -->
+    <!-- hop sequencer (the on-board hop executive, hopexec.h): without ~route/sites_m (overrides) it only
+         reports IDLE on robot_status and loads neither the world nor the URDF -->
     <node name="sequencer" pkg="amigo_gnc" type="sequencer_node" required="true" output="screen">
       <param name="body" value="$(arg body)"/>
+      <param name="gravity_body" value="$(arg gravity_body)"/>
       <rosparam file="$(find amigo)/config/sequencer.yaml" command="load"/>
       <rosparam file="$(find amigo)/config/actuators.yaml" command="load" ns="actuators"/>
     </node>

@@ -73,16 +73,37 @@ class NodeParams(unittest.TestCase):
         rospy.set_param(ns + "/ctl", g)
         self.check_fatal("amigo_gnc", "attitude_controller_node", ns, "ctl", "amigo_asmc_params_validate")
 
-    def test_sequencer_core_validate(self):
-        # every value present and positive, but tilt_ok_rad > tilt_max_rad: only amigo_seq_params_validate
-        # (through amigo_seq_init) refuses it
-        ns = "/invalid_tilt"
+    def sequencer_params(self):
         q = config("sequencer.yaml")
-        q["sequencer"]["tilt_ok_rad"] = 2.0 * q["sequencer"]["tilt_max_rad"]
         q["actuators"] = config("actuators.yaml")
         q["body"] = "itokawa_1622"
+        return q
+
+    def test_sequencer_core_validate(self):
+        # every value present and positive, but tilt_ok_rad > tilt_max_rad: only amigo_seq_params_validate
+        # refuses it
+        ns = "/invalid_tilt"
+        q = self.sequencer_params()
+        q["sequencer"]["tilt_ok_rad"] = 2.0 * q["sequencer"]["tilt_max_rad"]
         rospy.set_param(ns + "/seq", q)
-        self.check_fatal("amigo_gnc", "sequencer_node", ns, "seq", "amigo_seq_init")
+        self.check_fatal("amigo_gnc", "sequencer_node", ns, "seq", "amigo_seq_params_validate")
+
+    def test_hopexec_core_validate(self):
+        # escape_fraction positive (passes the shim's read) but > 1: only amigo_hopexec_params_validate
+        # refuses it (checked before the route, the world and the URDF are loaded)
+        ns = "/invalid_escape"
+        q = self.sequencer_params()
+        q["hopexec"]["escape_fraction"] = 1.5
+        rospy.set_param(ns + "/seq", q)
+        self.check_fatal("amigo_gnc", "sequencer_node", ns, "seq", "amigo_hopexec_params_validate")
+
+    def test_sequencer_route_needs_urdf(self):
+        # a route makes the executive: without the robot's URDF (robot_description) the node refuses to start
+        ns = "/no_urdf"
+        q = self.sequencer_params()
+        q["route"] = {"sites_m": [[54.35, 19.78, 113.51]]}
+        rospy.set_param(ns + "/seq", q)
+        self.check_fatal("amigo_gnc", "sequencer_node", ns, "seq", "robot_description")
 
 
 if __name__ == "__main__":

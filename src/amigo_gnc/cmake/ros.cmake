@@ -24,6 +24,8 @@ if(EXISTS "${AMIGO_GNC_DIR}/src/core/asmc.c" AND EXISTS "${AMIGO_GNC_DIR}/src/co
     amigo_ros_target(${_n}_node)
     target_link_libraries(${_n}_node PRIVATE amigo_gnc_ros_convert amigo_gnc_core ${catkin_LIBRARIES})
   endforeach()
+  # the sequencer's executive (hopexec.h) takes the rest height and the burn acceleration from the URDF
+  target_link_libraries(sequencer_node PRIVATE amigo_urdf)
   if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(amigo_gnc_test_ros_convert "${AMIGO_GNC_DIR}/test/ros/test_gnc_convert.cpp")
     if(TARGET amigo_gnc_test_ros_convert)

@@ -5,7 +5,11 @@
 // valve off when commands stop. Publishes nozzle_cmd, wheel_cmd, wrench_cmd (to the dynamics node).
 // actuator_mode (std_msgs/UInt8, amigo_actuators_mode; from the sequencer node) selects OFF, ATTITUDE or
 // HOP_BURN; hop_burn_cmd (Bool) still fires the burn on its own. robot_status is the sequencer node's.
-// Topics and parameters: docs/ros_api.md.
+// Paced mode: once an actuator_mode has been received (a sequencer with a route drives the robot), each
+// torque_cmd (one per executive step: the attitude controller answers every attitude_gate) is one valve
+// period at its stamp, so that executive, controller and bridge run in lockstep and no period is lost
+// when a /clock tick is missed; the timer then only closes the valves (the core's watchdog) when the
+// torque commands stop for watchdog_timeout_s. Topics and parameters: docs/ros_api.md.
 #include <std_msgs/Bool.h>
 #include <std_msgs/UInt8.h>
 
@@ -41,8 +45,10 @@ private:
             diag_.inc("rejected_torque_cmd_frame");
             return;
         }
-        torque_.set(*m, ros::Time::now());
+        const ros::Time stamp = paced_ && !m->header.stamp.isZero() ? m->header.stamp : ros::Time::now();
+        torque_.set(*m, stamp);
         new_cmd_ = true;
+        if (paced_) run(stamp);
     }
     // hop burn: true = fire all 8 nozzles while asserted (re-send within watchdog_timeout_s, or the
     // watchdog ends the burn); false = back to the torque commands
@@ -59,6 +65,8 @@ private:
         }
         mode_.set(m->data, ros::Time::now());
         new_cmd_ = true;
+        if (!paced_) diag_.note("paced", "yes (actuator_mode received)");
+        paced_ = true;
     }
     void on_wheel(const amigo_msgs::WheelState::ConstPtr &m) {
         if (!std::isfinite(m->speed_radps)) {
@@ -70,6 +78,11 @@ private:
 
     void step(const ros::TimerEvent &) {
         const ros::Time now = ros::Time::now();
+        if (paced_ && torque_.fresh(now, p_.watchdog_timeout_s)) return;  // the torque commands pace it
+        run(now);
+    }
+
+    void run(const ros::Time &now) {
         if (new_cmd_) {
             new_cmd_ = false;
             // the command's time is its receive time in this node's clock (the watchdog's reference)
@@ -117,7 +130,7 @@ private:
     std::string robot_, base_;
     amigo_actuators_params p_{};
     amigo_actuators_state s_{};
-    bool new_cmd_ = false;
+    bool new_cmd_ = false, paced_ = false;
     Latest<geometry_msgs::WrenchStamped> torque_;
     Latest<amigo_msgs::WheelState> wheel_;
     Latest<bool> burn_;

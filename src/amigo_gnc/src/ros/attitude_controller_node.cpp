@@ -3,11 +3,14 @@
 // the control period (sim time) runs amigo_asmc_step and publishes torque_cmd. Stale odometry or no
 // target -> zero torque (thrusters off, wheel torque 0) and the adaptation restarts when control
 // resumes. The sequencer node's attitude_gate (amigo_msgs/AttitudeGate, the hop executive's output,
-// hopexec.h) gates it once one has been received: inactive or stale gate -> zero torque (the ASMC not
-// stepped); a new reset_count -> amigo_asmc_reset before the next step; xy_quiet -> x/y torque zeroed (the
-// wheel keeps working); direct -> the gate's torque (up-righting mode 1, eq 47) is published as torque_cmd
-// instead of the ASMC's. Without any gate (tests driving target_attitude directly) the behaviour is the
-// ungated one above. Topics and parameters: docs/ros_api.md.
+// hopexec.h) gates it once one has been received, and then paces it: each gate is one control step at the
+// executive's step time (the gate's stamp), so that executive, controller and bridge run in lockstep as
+// in the batch runner and no step is lost when a /clock tick is missed (a ros::Timer skips missed
+// periods). Inactive gate -> zero torque (the ASMC not stepped); a new reset_count -> amigo_asmc_reset
+// before the step; xy_quiet -> x/y torque zeroed (the wheel keeps working); direct -> the gate's torque
+// (up-righting mode 1, eq 47) is published as torque_cmd instead of the ASMC's; no gate for more than
+// odom_timeout_s -> zero torque from the timer. Without any gate (tests driving target_attitude directly)
+// the behaviour is the ungated, timer-driven one above. Topics and parameters: docs/ros_api.md.
 #include <amigo_msgs/AttitudeGate.h>
 #include <geometry_msgs/QuaternionStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -63,6 +66,7 @@ private:
         }
         if (!gate_.valid || m->reset_count != gate_.value.reset_count) reset_pending_ = true;
         gate_.set(*m, ros::Time::now());
+        gated_step(m->header.stamp.isZero() ? ros::Time::now() : m->header.stamp);
     }
 
     // the gated step (a gate has been received): the sequencer's executive decides when the ASMC runs
@@ -72,10 +76,9 @@ private:
             reset_pending_ = false;
             ++n_gate_resets_;
         }
-        const amigo_msgs::AttitudeGate &g = gate_.value;
+        const amigo_msgs::AttitudeGate &g = gate_.value;  // the gate of this step
         amigo_asmc_output zero{};
-        if (!gate_.fresh(now, odom_timeout_s_) || (!g.active && !g.direct)) {
-            if (!gate_.fresh(now, odom_timeout_s_)) diag_.inc("stale_gate");
+        if (!g.active && !g.direct) {
             ++n_gated_off_;
             pub_.publish(to_torque_cmd(zero, now, base_));
             return;
@@ -89,7 +92,7 @@ private:
             return;
         }
         amigo_asmc_input in;
-        const bool have = odom_.fresh(now, odom_timeout_s_) && target_.valid;
+        const bool have = odom_.fresh(ros::Time::now(), odom_timeout_s_) && target_.valid;
         if (!have || !to_asmc_input(odom_.value, target_.value, &in)) {
             if (have) diag_.inc("rejected_odom_or_target");
             diag_.inc("stale_inputs");
@@ -109,8 +112,12 @@ private:
 
     void step(const ros::TimerEvent &) {
         const ros::Time now = ros::Time::now();
-        if (gate_.valid) {
-            gated_step(now);
+        if (gate_.valid) {  // paced by the gates; the timer only covers a sequencer that went silent
+            if (!gate_.fresh(now, odom_timeout_s_)) {
+                diag_.inc("stale_gate");
+                amigo_asmc_output zero{};
+                pub_.publish(to_torque_cmd(zero, now, base_));
+            }
             return;
         }
         amigo_asmc_input in;
