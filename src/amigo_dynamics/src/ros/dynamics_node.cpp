@@ -129,7 +129,10 @@ public:
                 }
             }
         steps_per_tick_ = std::max(1L, static_cast<long>(std::floor(control_min_s / dt_s_ + 1e-9)));
-        if (!control_min_key.empty())
+        if (steps_per_tick_ * dt_s_ > control_min_s * (1 + 1e-9))
+            ROS_WARN("dynamics: dt_s %.4g s exceeds the clock period %.4g s: /clock every dt_s (coarser than a control period)",
+                     dt_s_, control_min_s);
+        else if (!control_min_key.empty())
             ROS_WARN("dynamics: clock_period_s %.4g s > %s = %.4g s: /clock every %.4g s", clock_req_s,
                      control_min_key.c_str(), control_min_s, steps_per_tick_ * dt_s_);
         else if (std::fabs(steps_per_tick_ * dt_s_ - clock_req_s) > 1e-9 * clock_req_s)
