@@ -4,7 +4,7 @@
 # amigo_bag_listener, root CMakeLists.txt, under catkin's env.sh). Usage: test/bag_listener.sh [BUILD_DIR]
 # A bennu_single_hop batch run -> tools/run2bag.py -> run.bag, then
 #   A: tools/report.py --from-bag run.bag --out A          (rosbag Python API)
-#   B: tools/bag_listener.py --out B while `rosbag play --clock -r 300` plays run.bag on a private master
+#   B: tools/bag_listener.py --out B while `rosbag play --clock -k -r 300` plays run.bag on a private master
 #   checks (test/bag_listener_check.py): the figures of A and B equal, both against the batch summary,
 #   nothing dropped by the replay, the report table of B = that of A; error paths of the listener.
 # ~20 s on an idle 2-core machine (the replay of 4216 s sim at 300x is 14 s of it).
@@ -23,9 +23,13 @@ LPID=$!
 bg "$LPID"
 for _ in $(seq 1 150); do grep -q "listening" "$TMP/listener.err" && break; sleep 0.1; done
 grep -q "listening" "$TMP/listener.err" || { cat "$TMP/listener.err" >&2; fail "bag_listener.py did not start"; }
-bag_play 300 || { cat "$TMP/play.log" >&2; fail "rosbag play failed"; }
+# -k: the player stays up after the last message (it exits right after publishing it otherwise, and the
+# messages still in its queue, e.g. the final robot_status, can be lost); the listener ends on its idle time
+bag_play_bg 300 -k
 rc=0
 wait "$LPID" || rc=$?
+kill -0 "$PLAY_PID" 2>/dev/null || fail "rosbag play -k ended early: $(cat "$TMP/play.log")"
+kill -INT "$PLAY_PID" 2>/dev/null || true
 [ "$rc" -eq 0 ] || { cat "$TMP/listener.err" >&2; fail "bag_listener.py exited $rc"; }
 grep -q "$TMP/B" "$TMP/listener.out" || fail "bag_listener.py did not print its directory"
 

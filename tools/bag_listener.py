@@ -6,9 +6,10 @@ Usage: tools/bag_listener.py --out DIR [--scenario FILE.yaml] [--robots N] [--id
                              [--timeout-s S] [--no-report]
 
     tools/bag_listener.py --out out/replay --scenario scenarios/bennu_single_hop.yaml --robots 1 &
-    rosbag play --clock -d 2 --queue 10000 -r 200 out/run/run.bag     # the listener ends by itself
+    rosbag play --clock -k -d 2 --queue 10000 -r 200 out/run/run.bag &
+    wait %1; kill %2    # the listener ends by itself; -k: the player's last messages are not lost
 
-Subscribes /asteroid/mesh, /clock and /amigo_<i>/{odom, robot_status, hop_plan} (docs/ros_api.md): with
+Subscribes /asteroid/mesh and /amigo_<i>/{odom, robot_status, hop_plan} (docs/ros_api.md): with
 --robots N amigo_1..N at once (nothing missed when it is up before the playback starts: it prints
 "bag_listener: listening" on stderr then); without, the robots' topics as they appear on the master
 (polled every 0.2 s: start `rosbag play` with `-d 2`). It stops after --idle-s wall seconds without a
@@ -61,7 +62,6 @@ def main():
         import rospy
         from amigo_msgs.msg import HopPlan, RobotStatus
         from nav_msgs.msg import Odometry
-        from rosgraph_msgs.msg import Clock
         from visualization_msgs.msg import Marker
     except ImportError as e:
         die("%s (Debian python3-rospy; source catkin_ws/devel/setup.bash for amigo_msgs)" % e)
@@ -96,8 +96,8 @@ def main():
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
 
+    # not /clock: `rosbag play -k` keeps publishing it after the end (the idle stop would never come)
     sub("/asteroid/mesh", Marker)
-    sub("/clock", Clock)
     if a.robots:
         for i in range(a.robots):
             sub_robot("amigo_%d" % (i + 1))

@@ -7,8 +7,9 @@ publishes them): both feed a BagRun the (topic, message) pairs and write the sam
 replay and a direct read of one bag give the same figures.
 
 Topics used (docs/ros_api.md): /asteroid/mesh (visualization_msgs/Marker TRIANGLE_LIST, asteroid_fixed),
-/clock, /<robot>/odom (nav_msgs/Odometry), /<robot>/robot_status (amigo_msgs/RobotStatus),
-/<robot>/hop_plan (amigo_msgs/HopPlan); <robot> = amigo_<i>. Anything else is ignored.
+/<robot>/odom (nav_msgs/Odometry), /<robot>/robot_status (amigo_msgs/RobotStatus),
+/<robot>/hop_plan (amigo_msgs/HopPlan); <robot> = amigo_<i>. Anything else is ignored (/clock
+too: sim time = the span of the robot topics' stamps; a player kept alive with -k goes on publishing it).
 
 Derived figures, defined as the batch runner (src/amigo_swarm/src/mission/mission.c) defines them:
   hops              the largest RobotStatus.hops_done seen
@@ -23,7 +24,8 @@ Derived figures, defined as the batch runner (src/amigo_swarm/src/mission/missio
 Written: summary.json ("source": "rosbag"; wall_time_s and realtime_factor NaN: a bag carries no wall
 time), routes.json (shape = mesh.obj in the directory, units m), mesh.obj (the marker's triangles),
 <robot>.csv (t_s, x_m..z_m, vx_mps..vz_mps [asteroid_fixed], qx..qw [q_AB], wx_radps..wz_radps
-[omega_BA_B], propellant_kg [used]). No mode / hop / attitude-error columns: the target attitude is on no
+[omega_BA_B], propellant_kg [used]), <robot>_status.csv (the robot_status stream: t_s, mode, hops_done,
+propellant_left_kg, uprighting_events). No mode / hop / attitude-error columns: the target attitude is on no
 recorded topic, so report.py draws no per-hop attitude plots for such a directory.
 Standard library + numpy; the message objects come from the caller (no ROS import here).
 """
@@ -116,9 +118,6 @@ class BagRun:
             P = np.array([rotate(qq, r * s) for r in P]) + np.array([o.x, o.y, o.z]) if qq != (0.0, 0.0, 0.0, 1.0) \
                 else P * s + np.array([o.x, o.y, o.z])
             self.mesh = P[: 3 * (len(P) // 3)]
-            return
-        if topic in ("/clock", "clock"):
-            self._stamp(msg.clock.to_sec())
             return
         m = ROBOT_RX.match(topic)
         if not m:
@@ -230,6 +229,10 @@ class BagRun:
                         js += 1
                     used = (load - st[js][3]) if st and st[js][0] <= o[0] + 1e-9 else 0.0
                     fh.write(",".join("%.9g" % v for v in o) + ",%.9g\n" % used)
+            with open(os.path.join(out_dir, name + "_status.csv"), "w") as fh:
+                fh.write("t_s,mode,hops_done,propellant_left_kg,uprighting_events\n")
+                for x in st:
+                    fh.write("%.9g,%d,%d,%.9g,%d\n" % x)
         shape = os.path.join(os.path.abspath(out_dir), "mesh.obj")
         if self.mesh is not None:
             with open(shape, "w") as fh:
@@ -287,7 +290,7 @@ def from_bag(path):
     br = BagRun()
     with rosbag.Bag(path) as bag:
         topics = [t for t in bag.get_type_and_topic_info().topics
-                  if t.lstrip("/") in ("asteroid/mesh", "clock") or ROBOT_RX.match(t)]
+                  if t.lstrip("/") == "asteroid/mesh" or ROBOT_RX.match(t)]
         for topic, msg, _ in bag.read_messages(topics=topics):
             br.add(topic, msg)
     return br

@@ -330,7 +330,8 @@ def main():
             events.append((rows[j]["t_s"], k, j))
     events.sort()
 
-    with rosbag.Bag(tmp, "w", compression=rosbag.Compression.BZ2) as bag:
+    # LZ4 (python3-roslz4, a dependency of python3-rosbag): BZ2 took ~50 of 110 s on itokawa_figure9
+    with rosbag.Bag(tmp, "w", compression=rosbag.Compression.LZ4) as bag:
         def hdr(topic, msg, extra=None, latched=False):
             # rosbag needs the full connection header when one is given
             h = {"topic": topic, "type": msg._type, "md5sum": msg._md5sum, "message_definition": msg._full_text}
@@ -432,6 +433,7 @@ def main():
 
         flown = [[] for _ in data]      # poses (t, x, y, z, q) per robot
         flown_pub = [0 for _ in data]  # poses count at the last publication
+        flown_ps = [[] for _ in data]  # the PoseStamped of flown[k], built once
         next_path_t = [t0 + PATH_PERIOD_S for _ in data]
 
         def write_path(k, t):
@@ -439,13 +441,15 @@ def main():
             p = Path()
             p.header.stamp = T(t)
             p.header.frame_id = "asteroid_fixed"
-            for (tp, x, y, z, q) in flown[k]:
+            # the poses are built once and shared by every re-publication (each Path is written at once)
+            for (tp, x, y, z, q) in flown[k][len(flown_ps[k]):]:
                 ps = PoseStamped()
                 ps.header.stamp = T(tp)
                 ps.header.frame_id = "asteroid_fixed"
                 ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = x, y, z
                 ps.pose.orientation.x, ps.pose.orientation.y, ps.pose.orientation.z, ps.pose.orientation.w = q
-                p.poses.append(ps)
+                flown_ps[k].append(ps)
+            p.poses = list(flown_ps[k])
             bag.write("/%s/flown_path" % ns, p, RT(t), connection_header=hdr("/%s/flown_path" % ns, p, {"amigo_scenario_robot": data[k][1]}, latched=True))
             flown_pub[k] = len(flown[k])
 
