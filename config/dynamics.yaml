@@ -16,7 +16,7 @@ real_time_factor: 20.0
 # receives /clock (~6 per robot), so this sets the graph's message load: 0.5 s = the control period of
 # config/asmc.yaml, actuators.yaml, sequencer.yaml (each control timer fires once per /clock message).
 # The node lowers it to the smallest control period it finds on the parameter server
-# (<robot>/attitude_controller/dt_s, actuator_bridge/valve_period_s, sequencer/step_period_s).
+# (<robot>/attitude_controller/dt_s, actuator_bridge/valve_period_s, sequencer/hopexec/dt_s).
 clock_period_s: 0.5
 # [s] sim-time period of odom / TF / wheel, nozzle and contact state (= clock_period_s: each /clock
 # message follows a fresh state; touchdowns between publications are counted at every step)

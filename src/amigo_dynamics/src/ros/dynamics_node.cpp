@@ -12,11 +12,12 @@
 // Timing (sim time): each wall tick (every clock_period_s / real_time_factor wall seconds) runs
 // clock_period_s / dt_s node steps and then publishes /clock once; commands arriving between ticks are
 // applied from the next tick on. clock_period_s is at most the smallest control period of the robots'
-// nodes (attitude_controller/dt_s, actuator_bridge/valve_period_s, sequencer/step_period_s, read from the
-// parameter server when present): every control timer fires once per /clock message. Within a node step
-// the core integrates with RK4 at integrator/h_s (contact stiffness) while a terrain patch is in reach,
-// at integrator/h_free_s when no contact is possible over the step, and not at all while the robot
-// sleeps (at rest in contact, no thrust, no wheel torque: the batch runner's rule, mission.c).
+// nodes (attitude_controller/dt_s, actuator_bridge/valve_period_s, sequencer/hopexec/dt_s or
+// sequencer/step_period_s, read from the parameter server when present): every control timer fires
+// once per /clock message. Within a node step the core integrates with RK4 at integrator/h_s (contact
+// stiffness) while a terrain patch is in reach, at integrator/h_free_s when no contact is possible over
+// the step, and not at all while the robot sleeps (at rest in contact, no thrust, no wheel torque: the
+// batch runner's rule, mission.c).
 #include <chrono>
 #include <memory>
 #include <string>
@@ -116,7 +117,8 @@ public:
         gravity_gradient_ = param_bool(pnh, "gravity/gradient_torque");
         // /clock: every clock_period_s of sim time (a whole number of node steps), never coarser than the
         // smallest control period of the robots' nodes
-        const std::string names[3] = {"attitude_controller/dt_s", "actuator_bridge/valve_period_s", "sequencer/step_period_s"};
+        const std::string names[4] = {"attitude_controller/dt_s", "actuator_bridge/valve_period_s", "sequencer/hopexec/dt_s",
+                                      "sequencer/step_period_s"};
         double control_min_s = clock_req_s;
         std::string control_min_key;
         for (int i = 0; i < n; ++i)
