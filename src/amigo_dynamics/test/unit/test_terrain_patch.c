@@ -21,6 +21,7 @@
 #include "amigo_dynamics/surface.h"
 #include "amigo_dynamics/terrain_patch.h"
 #include "amigo_dynamics/vec.h"
+#include "amigo_check.h"
 #include "body_meshes.h"
 
 #define TOL_P_M 1e-10
@@ -428,9 +429,5 @@ int main(void)
     tcase_add_test(tc, capacity);
     tcase_add_test(tc, negative_statuses);
     suite_add_tcase(su, tc);
-    SRunner *sr = srunner_create(su);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+    return amigo_check_run(su);
 }
