@@ -113,6 +113,9 @@ typedef struct amigo_hopexec_params {
                                         (1.5 x once firing), > 0; default 0.1 rad */
     double upright_cancel_mps;     /**< [m/s] the cancel burn ends when the horizontal velocity along its
                                         initial direction is below this (none below it), > 0; default 1e-3 */
+    double upright_cancel_track_rad; /**< [rad] the cancel direction follows the horizontal velocity while it is
+                                        above 3 upright_cancel_mps, moved when it turned by more than this,
+                                        >= 0 (0 = fixed at the start); default 3 deg (0.0524 rad) */
     int upright_cancel_reaims;     /**< [-] new cancel attitudes against the horizontal velocity left across
                                         the first one when above 3 upright_cancel_mps, >= 0; default 0 (the
                                         chip's thrust during the new turn adds ~1 cm/s: 2 re-aims took a
@@ -194,7 +197,7 @@ typedef struct amigo_hopexec amigo_hopexec;
 /** Defaults (the batch runner's scenario defaults, amigo_swarm scenario.h): sequencer/upright defaults,
  *  dt 0.5 s, max hop 80 m, cone 0.7 rad, escape fraction 0.7, tof factor 2, pop-up apex 300 s, site
  *  tolerance 5 m, 2 corrections, pop-up up-righting, refresh 0.5 m, hover 10 m (arc aimed at the rest point), ORIENT re-plan every 30 s, up-righting pop-up flight 350 s
- *  (lift-off <= 250 s), cancel tilt 50 deg, alignment 0.1 rad, cancelled below 1 mm/s (no re-aim), attitude control off after a touchdown; h_rest_m and a_T_mps2 must be set
+ *  (lift-off <= 250 s), cancel tilt 50 deg, alignment 0.1 rad, cancelled below 1 mm/s (direction tracked, 3 deg hysteresis; no re-aim), attitude control off after a touchdown; h_rest_m and a_T_mps2 must be set
  *  by the caller (0 here: invalid). */
 amigo_hopexec_params amigo_hopexec_params_default(void);
 

@@ -245,6 +245,7 @@ struct amigo_hopexec {
     int land_stage, brake_events, trims;
     int up_phase, up_burning;  /* up-righting pop-up: 0 lift-off, 1 cancel (turn + pulsed burn), 2 landing */
     int up_reaims;             /* cancel re-aims so far */
+    double up_rest_t0;         /* [s] since when the robot has been at rest in UPRIGHT (NAN: not) */
     double up_h[3];            /* [-] horizontal direction of the velocity the tipped lift-off left */
     /* sensed this step */
     double t, y_r[3], y_nav[3], y_v[3], y_q[4], y_w[3];
@@ -298,6 +299,7 @@ amigo_hopexec_params amigo_hopexec_params_default(void)
     p.upright_align_rad = 0.1;
     p.upright_cancel_mps = 1e-3;
     p.upright_cancel_reaims = 0;
+    p.upright_cancel_track_rad = 3.0 * AMIGO_PI / 180.0;
     p.touchdown_attitude_off = 1;
     return p;
 }
@@ -308,13 +310,14 @@ amigo_status amigo_hopexec_params_validate(const amigo_hopexec_params *p)
     const double v[] = { p->dt_s, p->h_rest_m, p->a_T_mps2, p->max_hop_m, p->cone_rad, p->escape_fraction,
                          p->tof_factor, p->popup_apex_s, p->site_tolerance_m, p->gravity_refresh_m,
                          p->hover_height_m, p->replan_near_s, p->upright_flight_s, p->upright_liftoff_max_s,
-                         p->upright_cancel_rad, p->upright_align_rad, p->upright_cancel_mps };
+                         p->upright_cancel_rad, p->upright_align_rad, p->upright_cancel_mps,
+                         p->upright_cancel_track_rad };
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) return AMIGO_ERR_NONFINITE;
     if (!(p->replan_near_s > 0)) return AMIGO_ERR_PARAM;
     if (!(p->upright_flight_s > 0) || !(p->upright_liftoff_max_s >= 10.0) || !(p->upright_cancel_rad > 0) ||
         !(p->upright_cancel_rad < 0.5 * AMIGO_PI) || !(p->upright_align_rad > 0) || !(p->upright_cancel_mps > 0) ||
-        p->upright_cancel_reaims < 0 || (p->touchdown_attitude_off != 0 && p->touchdown_attitude_off != 1))
+        p->upright_cancel_reaims < 0 || !(p->upright_cancel_track_rad >= 0) || (p->touchdown_attitude_off != 0 && p->touchdown_attitude_off != 1))
         return AMIGO_ERR_PARAM;
     if (!(p->dt_s > 0) || !(p->h_rest_m > 0) || !(p->a_T_mps2 > 0) || !(p->max_hop_m > 0)) return AMIGO_ERR_PARAM;
     if (!(p->cone_rad > 0 && p->cone_rad <= 0.5 * AMIGO_PI)) return AMIGO_ERR_PARAM;
@@ -368,6 +371,7 @@ amigo_status amigo_hopexec_create(const amigo_hopexec_params *p, const amigo_hop
     x->st.sites_planned = n_sites;
     x->liftoff_end_t = -INFINITY;
     x->t_replan = -INFINITY;
+    x->up_rest_t0 = NAN;
     *out = x;
     return AMIGO_OK;
 }
@@ -706,7 +710,10 @@ static int brake_now(amigo_hopexec *x)
  *   at 1.6-3 cm/s and tipped again. The target is the local vertical tilted by upright_cancel_rad
  *   against that horizontal velocity, fixed for the flight; all nozzles fire whenever the attitude is
  *   within upright_align_rad of it (1.5 x while firing; the ASMC re-aligns between pulses), until the
- *   horizontal velocity along its initial direction is below upright_cancel_mps. What is left across it
+ *   horizontal velocity along its direction is below upright_cancel_mps; the direction follows the
+ *   horizontal velocity (hysteresis upright_cancel_track_rad) while that is above 3 upright_cancel_mps:
+ *   with a fixed direction 3.6-4.8 mm/s were left across it in the Monte Carlo, and a touchdown sliding
+ *   at 3.9 mm/s tipped the robot again (its rate grew to 7e-3 rad/s about the leading edge). What is left across it
  *   (Coriolis, 2 omega v ~ 1e-5 m/s^2 over the flight, turns the velocity: up to 1 cm/s in the plant of
  *   test_hopexec) gets a new cancel attitude against it when above 3 upright_cancel_mps, at most
  *   upright_cancel_reaims times (default 0: in the full dynamics the chip's +z thrust while the ASMC turns
@@ -728,14 +735,14 @@ static double up_liftoff_size(amigo_hopexec *x)
     return fmin(fmax(P->upright_flight_s / k, 10.0), P->upright_liftoff_max_s);
 }
 
-/* the upright attitude over the robot: the local surface frame turned so that body +z is along the local
- * vertical; 0 on success */
-static int vertical_frame(amigo_hopexec *x, double q_AT[4])
+/* the pop-up's targets (cancel and upright): the smallest rotation of the CURRENT attitude that puts body
+ * +z along d (amigo_seq_launch_attitude): the yaw is left as it is, so the chip turns only body z (a
+ * target with the surface frame's yaw asked for up to 180 deg more, about z); 0 on success */
+static int up_target(amigo_hopexec *x, const double d[3])
 {
-    amigo_surface_point sp;
-    double q_loc[4], up[3];
-    if (amigo_surface_frame(x->w.bvh, x->y_r, q_loc, &sp) < 0 || local_up(x, up, NULL) != 0) return -1;
-    launch_attitude(q_loc, sp.n_A, up, q_AT);
+    double q[4];
+    if (amigo_seq_launch_attitude(x->y_q, d, q) < 0) return -1;
+    memcpy(x->q_site, q, sizeof q);
     return 0;
 }
 
@@ -750,13 +757,11 @@ static void up_cancel_aim(amigo_hopexec *x, double thr)
     amigo_v3_axpy(h, x->y_v, -amigo_v3_dot(x->y_v, up), up);
     const double vh = amigo_v3_normalize(h);
     if (vh > thr) {
-        amigo_surface_point sp;
-        double q_loc[4], d[3];
-        if (amigo_surface_frame(x->w.bvh, x->y_r, q_loc, &sp) >= 0) {
-            const double a = P->upright_cancel_rad;
-            for (int k = 0; k < 3; ++k) d[k] = cos(a) * up[k] - sin(a) * h[k];
-            amigo_v3_normalize(d);
-            launch_attitude(q_loc, sp.n_A, d, x->q_site);
+        double d[3];
+        const double a = P->upright_cancel_rad;
+        for (int k = 0; k < 3; ++k) d[k] = cos(a) * up[k] - sin(a) * h[k];
+        amigo_v3_normalize(d);
+        if (up_target(x, d) == 0) {
             amigo_v3_copy(x->up_h, h);
             x->up_phase = 1;
             emit(x, "up-righting pop-up: %.4f m/s horizontal to cancel, turning %.1f deg against it%s", vh,
@@ -765,7 +770,7 @@ static void up_cancel_aim(amigo_hopexec *x, double thr)
         }
     }
     x->up_phase = 2;
-    (void)vertical_frame(x, x->q_site); /* (failure: the target stays) */
+    (void)up_target(x, up); /* upright along the local vertical (failure: the target stays) */
     emit(x, "up-righting pop-up: %.4f m/s horizontal left, %.2f m altitude, turning upright for the landing", vh,
          x->altitude_m);
 }
@@ -785,6 +790,20 @@ static int up_cancel_step(amigo_hopexec *x, int *asmc_reset)
     double up[3], h[3];
     if (local_up(x, up, NULL) != 0) return 0;
     amigo_v3_axpy(h, x->y_v, -amigo_v3_dot(x->y_v, up), up);
+    const double vh = amigo_v3_norm(h);
+    if (P->upright_cancel_track_rad > 0 && vh > 3.0 * P->upright_cancel_mps) {
+        /* follow the horizontal velocity's direction (what builds up across the burn: Coriolis, the
+         * attitude's azimuth error) while it is above 3 upright_cancel_mps, with a hysteresis of
+         * upright_cancel_track_rad; below that the direction is frozen (no flip as it goes to zero) */
+        double hn[3], d[3];
+        amigo_v3_scale(hn, 1.0 / vh, h);
+        if (acos(fmax(-1.0, fmin(1.0, amigo_v3_dot(hn, x->up_h)))) > P->upright_cancel_track_rad) {
+            const double a = P->upright_cancel_rad;
+            for (int k = 0; k < 3; ++k) d[k] = cos(a) * up[k] - sin(a) * hn[k];
+            amigo_v3_normalize(d);
+            if (up_target(x, d) == 0) amigo_v3_copy(x->up_h, hn);
+        }
+    }
     const double along = amigo_v3_dot(h, x->up_h);
     if (along <= P->upright_cancel_mps) {
         /* cancelled along its direction: re-aim against what is left across it, or land */
@@ -967,9 +986,17 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
             }
         }
         if (x->so.state == AMIGO_SEQ_ORIENT || (x->so.state == AMIGO_SEQ_UPRIGHT && P->upright_mode == 0)) {
-            /* lift-off sub-phase (see amigo_swarm/mission.h); again when the robot came back down */
+            /* lift-off sub-phase (see amigo_swarm/mission.h); again when the robot came back down. In UPRIGHT
+             * only from a rest held settle_hold_s (sequencer rest thresholds): a robot that lands upright
+             * rocks and spins for minutes (up to 8e-3 rad/s) and its tilt swings past tilt_ok_rad; a
+             * lift-off then, at 20 deg, threw it over (default_swarm Monte Carlo) */
+            const int up_still = x->in_contact && x->speed <= P->seq.rest_speed_mps && x->rate <= P->seq.rest_rate_radps;
+            if (x->so.state != AMIGO_SEQ_UPRIGHT || !up_still) x->up_rest_t0 = NAN;
+            else if (isnan(x->up_rest_t0)) x->up_rest_t0 = t;
+            const int up_rested = !isnan(x->up_rest_t0) && t - x->up_rest_t0 >= P->seq.settle_hold_s - 1e-9;
             if (!x->liftoff_active && x->in_contact && x->speed < 5e-3 && t - x->liftoff_end_t > 30.0 &&
-                x->liftoffs < 4 && (x->so.state == AMIGO_SEQ_ORIENT || x->tilt > P->seq.tilt_ok_rad)) {
+                x->liftoffs < 4 &&
+                (x->so.state == AMIGO_SEQ_ORIENT || (x->tilt > P->seq.tilt_ok_rad && up_rested))) {
                 x->liftoff_active = 1;
                 x->liftoff_t0 = t;
                 x->touched = 0; x->land_stage = 0; x->braking = 0; x->brake_events = 0; x->trims = 0;
