@@ -49,9 +49,10 @@ gravity:
   gradient_torque: true
 terrain:
   # contact queries run on a local BVH of the faces near each robot (terrain_patch.h; the same contact as
-  # on the full mesh by construction, tested): [m] how far the CoM may travel in one node step (the node
-  # checks its bound dt (|v| + a_max dt) each step and uses the full mesh beyond it; 0.25 m covers 1 m/s
-  # at dt_s 0.25), [m] CoM travel that rebuilds the patch, [-] patch capacity in faces (Itokawa: < 50)
+  # on the full mesh by construction, tested). Each step the node bounds the CoM travel, dt (|v| + a_max dt)
+  # + 1 cm: no terrain (and RK4 at h_free_s) when the CoM is farther than the contact reach + that travel
+  # from the surface; the patch when the travel is <= margin_m, the full mesh beyond. [m] margin_m (0.25 m
+  # covers ~1 m/s at dt_s 0.25), [m] CoM travel that rebuilds the patch, [-] capacity (Itokawa: < 50 faces)
   margin_m: 0.25
   rebuild_m: 0.5
   max_faces: 4096

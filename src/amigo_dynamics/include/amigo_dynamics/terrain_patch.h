@@ -14,8 +14,9 @@
  * m = params.margin_m (the CoM moves at most m during the coming step: the caller's travel_m <= m),
  * R = params.rebuild_m (the patch is rebuilt around x when |x - c| > R), d(.) the unsigned distance to
  * the full mesh, d_on = b + m.
- *  - Farther than d_on from the surface (signed distance of x > d_on) no query point can reach the
- *    surface within the step: the update returns no terrain (robot.h: terrain NULL = no contact).
+ *  - With t = the caller's travel bound (t <= m here): when the signed distance of x exceeds b + t, no
+ *    query point can reach the surface within the step (d(q) >= d(x') - b >= d(x) - t - b > 0): the
+ *    update returns no terrain (robot.h: terrain NULL = no contact), whatever the patch.
  *  - Otherwise, for any query point q during the step (CoM x' with |x' - x| <= m, |q - x'| <= b):
  *    d(q) <= d(x') + b <= d(x) + m + b <= d_on + m + b, and its nearest mesh point p satisfies
  *    |p - c| <= d(q) + |q - x'| + |x' - x| + |x - c| <= (d_on + m + b) + b + m + R = P_min.
@@ -28,8 +29,9 @@
  *    sums run over the same faces in the same order; ties between faces sharing a feature may pick
  *    the other face, giving the same point to round-off). Boundary edges of the patch use the face
  *    normal, but no query's nearest point reaches the patch boundary.
- *  - When the caller's travel bound exceeds m, or the CoM is deeper than d_on inside the mesh, the
- *    argument does not hold and the update returns the full tree (exact, slower).
+ *  - When the caller's travel bound exceeds m (and x is within b + t of the surface), or the CoM is
+ *    deeper than d_on inside the mesh, the argument does not hold and the update returns the full tree
+ *    (exact, slower). The travel bound must be a true bound: the result is exact only under it.
  *
  * Allocation happens only in amigo_terrain_patch_create() (capacity params.max_faces faces); updates
  * rebuild the patch in place (bvh.h amigo_bvh_build()). Positions are r_PO_A: relative to the shape-file
@@ -99,9 +101,10 @@ amigo_status amigo_terrain_patch_create(const amigo_terrain_patch_params *p, con
                                         const amigo_bvh *full_bvh, amigo_terrain_patch **out);
 
 /**
- * The terrain for the coming step with the CoM at @p r_BO_A_m: one full-tree distance query; a rebuild
- * (allocation-free, O(full faces)) when the CoM is within reach of the surface and more than rebuild_m
- * from the patch centre. See the file comment for when each terrain is returned.
+ * The terrain for the coming step with the CoM at @p r_BO_A_m: one full-tree distance query; none when
+ * the signed distance exceeds bound_m + travel_m; else the patch (travel_m <= margin_m), rebuilt in place
+ * (allocation-free, O(full faces)) when the CoM is more than rebuild_m from its centre, or the full tree
+ * (travel_m > margin_m, or deeper than bound_m + margin_m inside). See the file comment.
  * @param tp        the patch
  * @param r_BO_A_m  [m] CoM relative to O, asteroid_fixed
  * @param travel_m  [m] the caller's upper bound of the CoM travel over the step, >= 0 (e.g. dt (|v| + a_max dt))

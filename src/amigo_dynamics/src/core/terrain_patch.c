@@ -169,19 +169,15 @@ amigo_status amigo_terrain_patch_update(amigo_terrain_patch *tp, const double r_
     o.signed_distance_m = sp.signed_distance_m;
     o.rebuilt = 0;
     o.full_mesh = 0;
-    if (travel_m > p->margin_m || sp.signed_distance_m < -(p->bound_m + p->margin_m)) {
-        /* outside the argument: no contact when even the caller's travel cannot reach, else the full tree */
-        if (sp.signed_distance_m > p->bound_m + travel_m) {
-            o.terrain = NULL;
-            tp->stats.n_none++;
-        } else {
-            o.terrain = tp->full_bvh;
-            o.full_mesh = 1;
-            tp->stats.n_full++;
-        }
-    } else if (sp.signed_distance_m > p->bound_m + p->margin_m) {
+    if (sp.signed_distance_m > p->bound_m + travel_m) {
+        /* no query point can reach the surface within the step */
         o.terrain = NULL;
         tp->stats.n_none++;
+    } else if (travel_m > p->margin_m || sp.signed_distance_m < -(p->bound_m + p->margin_m)) {
+        /* outside the patch's argument: the full tree */
+        o.terrain = tp->full_bvh;
+        o.full_mesh = 1;
+        tp->stats.n_full++;
     } else {
         double dc[3];
         amigo_v3_sub(dc, r_BO_A_m, tp->c_PO_A_m);

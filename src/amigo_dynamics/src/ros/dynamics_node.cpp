@@ -423,7 +423,10 @@ private:
             const double w2 = dot3(world_.omega_AN_A_radps, world_.omega_AN_A_radps);
             const double a_max = r_accel_thrust_ + 2.0 * r.g_max_mps2 + w2 * std::sqrt(dot3(x, x)) +
                                  2.0 * std::sqrt(w2) * speed;  // thrust, gravity (x2), centrifugal, Coriolis
-            const double travel = dt_s_ * (speed + a_max * dt_s_);
+            // a true bound of the CoM travel over the step (the terrain's exactness rests on it: no contact
+            // is integrated when the CoM is farther than reach + travel from the surface), with 1 cm of
+            // slack for the gravity of the previous step's stages and round-off
+            const double travel = dt_s_ * (speed + a_max * dt_s_) + 0.01;
             amigo_terrain_patch_output to;
             const amigo_status sp = amigo_terrain_patch_update(r.terrain.get(), x, travel, &to);
             if (sp < 0) {

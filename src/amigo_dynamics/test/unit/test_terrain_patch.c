@@ -94,13 +94,13 @@ static void check_closest(const amigo_shape *shape, const amigo_bvh *bvh, const 
             double x0[3], x1[3], u[3];
             for (int k = 0; k < 3; ++k) x0[k] = sp.p_PO_A_m[k] + sp.n_A[k] * h + 0.6 * (body_rand(&st) - 0.5);
             amigo_terrain_patch_output o;
-            ck_assert_int_eq(amigo_terrain_patch_update(tp, x0, 0.0, &o), AMIGO_OK);
+            ck_assert_int_eq(amigo_terrain_patch_update(tp, x0, p.margin_m, &o), AMIGO_OK);
             if (o.terrain == NULL) { amigo_terrain_patch_destroy(tp); continue; }
             ck_assert_int_eq(o.rebuilt, 1);
             in_ball(&st, zero, 1.0, u);
             amigo_v3_normalize(u);
             amigo_v3_axpy(x1, x0, 0.99 * p.rebuild_m, u);
-            ck_assert_int_eq(amigo_terrain_patch_update(tp, x1, 0.5 * p.margin_m, &o), AMIGO_OK);
+            ck_assert_int_eq(amigo_terrain_patch_update(tp, x1, p.margin_m, &o), AMIGO_OK);
             if (o.terrain == NULL) { amigo_terrain_patch_destroy(tp); continue; } /* moved beyond d_on */
             ck_assert_int_eq(o.rebuilt, 0);
             ck_assert_ptr_ne(o.terrain, bvh);
@@ -257,20 +257,28 @@ START_TEST(selection_and_rebuilds)
     ck_assert_int_eq(ps.n_rebuilds, 1);
     ck_assert_uint_gt(ps.n_faces, 0);
     ck_assert_uint_eq(ps.n_faces, amigo_bvh_n_faces(patch));
+    /* between bound and d_on: none when the travel cannot bring a contact point to the surface, else the
+     * patch */
+    double rt[3];
+    amigo_v3_axpy(rt, sp.p_PO_A_m, p.bound_m + 0.1, sp.n_A);
+    ck_assert_int_eq(amigo_terrain_patch_update(tp, rt, 0.05, &o), AMIGO_OK);
+    ck_assert_ptr_null(o.terrain);
+    ck_assert_int_eq(amigo_terrain_patch_update(tp, rt, 0.15, &o), AMIGO_OK);
+    ck_assert_ptr_eq(o.terrain, patch);
     /* within rebuild_m of the centre: the same patch */
     /* the site frame's x axis in A (first column of R(q_AS)): a tangential move */
     const double x_S[3] = {1.0 - 2.0 * (q_AS[1] * q_AS[1] + q_AS[2] * q_AS[2]), 2.0 * (q_AS[0] * q_AS[1] + q_AS[2] * q_AS[3]),
                            2.0 * (q_AS[0] * q_AS[2] - q_AS[1] * q_AS[3])};
     double r2[3];
     amigo_v3_axpy(r2, r, 0.3, x_S);
-    ck_assert_int_eq(amigo_terrain_patch_update(tp, r2, 0.0, &o), AMIGO_OK);
+    ck_assert_int_eq(amigo_terrain_patch_update(tp, r2, p.margin_m, &o), AMIGO_OK);
     ck_assert_ptr_eq(o.terrain, patch);
     ck_assert_int_eq(o.rebuilt, 0);
     ck_assert_int_eq(amigo_terrain_patch_get_stats(tp, &ps), AMIGO_OK);
     ck_assert_int_eq(ps.n_rebuilds, 1);
     /* beyond rebuild_m: rebuilt (same tree object, new patch) */
     amigo_v3_axpy(r2, r, 0.6, x_S);
-    ck_assert_int_eq(amigo_terrain_patch_update(tp, r2, 0.0, &o), AMIGO_OK);
+    ck_assert_int_eq(amigo_terrain_patch_update(tp, r2, p.margin_m, &o), AMIGO_OK);
     ck_assert_int_eq(o.rebuilt, 1);
     ck_assert_int_eq(amigo_terrain_patch_get_stats(tp, &ps), AMIGO_OK);
     ck_assert_int_eq(ps.n_rebuilds, 2);
@@ -289,8 +297,8 @@ START_TEST(selection_and_rebuilds)
     ck_assert_int_eq(o.full_mesh, 1);
     ck_assert_int_eq(amigo_terrain_patch_get_stats(tp, &ps), AMIGO_OK);
     ck_assert_int_eq(ps.n_full, 2);
-    ck_assert_int_eq(ps.n_none, 3);
-    ck_assert_int_eq(ps.n_updates, 8);
+    ck_assert_int_eq(ps.n_none, 4);
+    ck_assert_int_eq(ps.n_updates, 10);
     amigo_terrain_patch_destroy(tp);
     world_down();
 }
