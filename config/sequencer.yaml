@@ -44,6 +44,15 @@ hopexec:
   hover_height_m: 10.0          # [m] stage-0 braking ends this high above the rest height
   replan_near_s: 30.0           # [s] ORIENT re-plan period once the attitude is near the launch attitude
   aim_at_hover: 0               # 1 = the arc aims at the hover point over the site, 0 = at the rest point
+  # up-righting pop-up (upright_mode 0): lift-off along the tipped +z, a pulsed burn cancelling the
+  # horizontal velocity it left, then the hop's landing (hopexec.h)
+  upright_flight_s: 350.0       # [s] the lift-off is sized for this ballistic flight
+  upright_liftoff_max_s: 250.0  # [s] longest up-righting lift-off
+  upright_cancel_rad: 0.8726646259971648 # [rad] cancel attitude: local vertical tilted 50 deg against v_h
+  upright_align_rad: 0.1        # [rad] the cancel burn fires below this attitude error
+  upright_cancel_mps: 1.0e-3    # [m/s] the cancel burn ends below this horizontal speed
+  upright_cancel_reaims: 0      # [-] new cancel attitudes against the residual
+  touchdown_attitude_off: 1     # 1 = no attitude control (chip and wheel) after a landing's first touchdown
 # eq 47 up-righting controller (amigo_upright_params, upright.h defaults; used with upright_mode 1). The
 # torque levels and the force of a nozzle come from ~actuators, the period from hopexec/dt_s.
 upright:

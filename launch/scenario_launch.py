@@ -45,8 +45,11 @@ ACTUATOR_KEYS = ("thrust_n", "isp_s", "propellant_kg")
 # the executive's keys (sequencer ~hopexec/, amigo_hopexec_params) = the scenario's params of the same names
 HOPEXEC_KEYS = ("dt_s", "max_hop_m", "cone_rad", "escape_fraction", "tof_factor", "popup_apex_s",
                 "site_tolerance_m", "max_correction_hops", "upright_mode", "gravity_refresh_m",
-                "hover_height_m", "replan_near_s", "aim_at_hover")
-HOPEXEC_INT_KEYS = ("max_correction_hops", "upright_mode", "aim_at_hover")
+                "hover_height_m", "replan_near_s", "aim_at_hover", "upright_flight_s", "upright_liftoff_max_s",
+                "upright_cancel_rad", "upright_align_rad", "upright_cancel_mps", "upright_cancel_reaims",
+                "touchdown_attitude_off")
+HOPEXEC_INT_KEYS = ("max_correction_hops", "upright_mode", "aim_at_hover", "upright_cancel_reaims",
+                    "touchdown_attitude_off")
 # bodies.h names of the shipped meshes (src/amigo_dynamics/src/core/bodies.c), to map a scenario's
 # body.gravity_shape onto the sequencer's gravity_body
 BODY_FILES = {"itokawa_gaskell_q64_24578v_49152f_km_clean.obj": "itokawa",

@@ -169,6 +169,13 @@ private:
         hp_.hover_height_m = param_double(hx, "hover_height_m");
         hp_.replan_near_s = param_positive(hx, "replan_near_s");
         hp_.aim_at_hover = param_int(hx, "aim_at_hover", 0, 1);
+        hp_.upright_flight_s = param_positive(hx, "upright_flight_s");
+        hp_.upright_liftoff_max_s = param_positive(hx, "upright_liftoff_max_s");
+        hp_.upright_cancel_rad = param_positive(hx, "upright_cancel_rad");
+        hp_.upright_align_rad = param_positive(hx, "upright_align_rad");
+        hp_.upright_cancel_mps = param_positive(hx, "upright_cancel_mps");
+        hp_.upright_cancel_reaims = param_int(hx, "upright_cancel_reaims", 0, 1000);
+        hp_.touchdown_attitude_off = param_int(hx, "touchdown_attitude_off", 0, 1);
         // eq 47 up-righting controller (~upright/, upright.h); the torque levels and the nozzle force are
         // the chip's (~actuators/), the period the executive's
         const ros::NodeHandle up(pnh, "upright");
