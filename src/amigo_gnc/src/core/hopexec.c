@@ -1024,10 +1024,14 @@ amigo_status amigo_hopexec_step(amigo_hopexec *x, const amigo_hopexec_input *in,
          * ~1 mm/s). Once down the chip stays quiet (touched), as after a hop's touchdown; the sequencer's
          * attempt clock runs from that contact (sequencer.h). */
         const int up_fall = x->so.state == AMIGO_SEQ_UPRIGHT && P->upright_mode == 0 && !x->liftoff_active && x->liftoffs > 0;
-        if (up_fall && x->in_contact && !x->touched)
+        /* down = in contact now or a contact since the previous step (a bounce shorter than a step, as the
+         * sequencer's touchdown): a pop-up bouncing between samples otherwise kept the ASMC, and the chip's
+         * +z thrust near the weight held it hopping for 4000 s (itokawa_figure9, wheel on) */
+        const int up_down = x->in_contact || in->contact_seen;
+        if (up_fall && up_down && !x->touched)
             emit(x, "up-righting pop-up down at %.4f m/s, %.1f deg from the local normal (slope %.1f deg)", x->speed,
                  x->tilt * 180.0 / AMIGO_PI, slope_deg(x));
-        if (up_fall && x->in_contact) x->touched = 1;
+        if (up_fall && up_down) x->touched = 1;
         if (up_fall && !x->touched && x->up_phase == 1) {
             int rs = 0;
             const int fire = up_cancel_step(x, &rs);
