@@ -32,6 +32,9 @@
  *   700 s flight because this plant has no chip thrust while turning (in the full dynamics the chip's +z
  *   thrust lengthens the flight: the 350 s default). The former pop-up (no cancel) came down at
  *   1.6 cm/s sideways and tipped again.
+ * - touchdown_attitude_off: the plant bounces the first touchdown off along the normal at 2 mm/s; in that
+ *   flight the attitude controller must be off (default) or, with 0, on with the chip's x/y quiet on every
+ *   step but the bounce's first and last (exact property of the output, no tolerance).
  * - Negative statuses of every public function (NULL, NaN, out-of-range parameters, too many sites).
  */
 #include <check.h>
@@ -141,6 +144,11 @@ typedef struct plant {
     int touchdowns;        /* out: touchdowns (contact 0 -> 1) */
     int tipped_rests;      /* out: touchdowns that came to rest tipped */
     double max_vt_mps;     /* out: [m/s] tangential speed of the first touchdown after the first tipped rest */
+    double bounce_mps;     /* [m/s] the first touchdown of the route bounces off along the normal at this, 0: none */
+    int bouncing;          /* state: in that bounce's flight */
+    int bounce_steps;      /* out: steps flown in it */
+    int bounce_att_steps;  /* out: ... with the attitude controller commanded on */
+    int bounce_xy_loud;    /* out: ... with it on and the chip's x/y not quiet */
 } plant;
 
 /* a tipped rest: body +z turned (in the plane of z and n) to lie ang from n */
@@ -218,6 +226,11 @@ static amigo_seq_state_id fly_plant(const world *w, const amigo_hopexec_params *
         if (getenv("HOPEXEC_TEST_VERBOSE") && o.event && (o.seq_event.to == AMIGO_SEQ_COAST || o.seq_event.to == AMIGO_SEQ_TOUCHDOWN)) fprintf(stderr, "  r %.2f %.2f %.2f v %.4f %.4f %.4f\n", r[0], r[1], r[2], v[0], v[1], v[2]);
         if (getenv("HOPEXEC_TEST_VERBOSE") && fmod(t, 100.0) == 0.0) { amigo_hopexec_status xs; amigo_hopexec_status_get(x, &xs); fprintf(stderr, "  t %.0f state %d mode %d att %d alt %.2f v %.4f prop %.5f contact %d err %.3f\n", t, o.state, o.mode, o.attitude_active, xs.altitude_m, amigo_v3_norm(v), propellant, contact, xs.att_error_rad); }
         if (state == AMIGO_SEQ_DONE || state == AMIGO_SEQ_FAULT) break;
+        if (pl->bouncing) {
+            pl->bounce_steps++;
+            if (o.attitude_active) pl->bounce_att_steps++;
+            if (o.attitude_active && !o.xy_quiet) pl->bounce_xy_loud++;
+        }
         if (o.attitude_active) {
             ck_assert(o.have_target);
             slew(q, o.q_AT, pl->slew_radps * p->dt_s); /* rate-limited ideal attitude loop */
@@ -251,8 +264,18 @@ static amigo_seq_state_id fly_plant(const world *w, const amigo_hopexec_params *
                     if (tipped) pl->tipped_rests++;
                     if (getenv("HOPEXEC_TEST_VERBOSE")) fprintf(stderr, "  touchdown %d at %.1f s: tangential %.4f m/s%s\n", pl->touchdowns, t, vtn, tipped ? ", tipped" : "");
                 }
+                const int bounce = !contact && pl->bounce_mps > 0 && pl->touchdowns == 1 && !pl->bouncing;
+                if (!contact && pl->bouncing) pl->bouncing = 0; /* down again after the bounce */
                 amigo_v3_axpy(r, sp.p_PO_A_m, p->h_rest_m, sp.n_A);
                 if (amigo_v3_dot(v, sp.n_A) < 0 || !burn) amigo_v3_set(v, 0, 0, 0);
+                if (bounce) { /* off again along the normal, a step's contact seen */
+                    amigo_v3_scale(v, pl->bounce_mps, sp.n_A);
+                    amigo_v3_axpy(r, r, 1e-3, sp.n_A);
+                    pl->bouncing = 1;
+                    seen = 1;
+                    contact = 0;
+                    continue;
+                }
                 if (!burn) {
                     if (tipped) settle_tipped(q, sp.n_A, pl->tip_rad);
                     else settle_flat(q, sp.n_A);
@@ -374,6 +397,36 @@ START_TEST(test_upright_popup_tipped_landing)
     ck_assert_int_eq(s, AMIGO_SEQ_DONE);
     ck_assert_uint_eq(st.sites_reached, 1);
     ck_assert(!st.failed);
+    world_free(&w);
+}
+END_TEST
+
+START_TEST(test_attitude_off_after_touchdown)
+{
+    /* a landing's first touchdown bounces (2 mm/s along the normal, ~50 s of flight): with
+     * touchdown_attitude_off (default) the attitude controller stays off in the bounce, with 0 it runs
+     * with the chip's x/y quiet (the wheel only), the former behaviour */
+    world w;
+    world_load(&w);
+    double start[3] = { 60.0, 20.0, 200.0 }, site[1][3] = { { 80.0, 25.0, 200.0 } };
+    project(&w, 1, site);
+    for (int off = 1; off >= 0; --off) {
+        amigo_hopexec_params p = test_params();
+        ck_assert_int_eq(p.touchdown_attitude_off, 1);
+        p.touchdown_attitude_off = off;
+        plant pl;
+        memset(&pl, 0, sizeof pl);
+        pl.slew_radps = SLEW_RATE_RADPS;
+        pl.bounce_mps = 2e-3;
+        amigo_hopexec_stats st;
+        amigo_seq_state_id s = fly_plant(&w, &p, 1, site, start, 40000.0, &st, &pl);
+        ck_assert_int_eq(s, AMIGO_SEQ_DONE);
+        ck_assert_uint_eq(st.bounces, 1);
+        ck_assert_int_gt(pl.bounce_steps, 20);
+        if (off) ck_assert_int_eq(pl.bounce_att_steps, 0);
+        else ck_assert_int_ge(pl.bounce_att_steps, pl.bounce_steps - 2);
+        ck_assert_int_eq(pl.bounce_xy_loud, 0);
+    }
     world_free(&w);
 }
 END_TEST
@@ -535,6 +588,7 @@ int main(void)
     tcase_add_test(tc, test_two_site_route_default);
     tcase_add_test(tc, test_long_leg_is_split);
     tcase_add_test(tc, test_upright_popup_tipped_landing);
+    tcase_add_test(tc, test_attitude_off_after_touchdown);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
