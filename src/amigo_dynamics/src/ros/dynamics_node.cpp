@@ -421,7 +421,8 @@ private:
             const double *x = r.y + AMIGO_ROBOT_Y_R;
             const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
             const double w2 = dot3(world_.omega_AN_A_radps, world_.omega_AN_A_radps);
-            const double a_max = r_accel_thrust_ + 2.0 * r.g_max_mps2 + w2 * std::sqrt(dot3(x, x)) +
+            const double a_max = r_accel_thrust_ + 2.0 * r.g_max_mps2 +
+                                 w2 * (std::sqrt(dot3(x, x)) + std::sqrt(dot3(world_.r_CO_A_m, world_.r_CO_A_m))) +
                                  2.0 * std::sqrt(w2) * speed;  // thrust, gravity (x2), centrifugal, Coriolis
             // a true bound of the CoM travel over the step (the terrain's exactness rests on it: no contact
             // is integrated when the CoM is farther than reach + travel from the surface), with 1 cm of
