@@ -29,4 +29,9 @@ if(CATKIN_ENABLE_TESTING)
              COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/${_t}.sh ${CMAKE_BINARY_DIR})
     set_tests_properties(amigo_${_t} PROPERTIES TIMEOUT 180)
   endforeach()
+  # The README's first command on the ROS graph, end to end (test/run_graph_check.sh): `./amigo run
+  # scenarios/bennu_single_hop.yaml --ros` at 50x -> summary.json (every site reached), run.bag, report.
+  add_test(NAME amigo_run_graph
+           COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh bash ${CMAKE_CURRENT_SOURCE_DIR}/test/run_graph_check.sh)
+  set_tests_properties(amigo_run_graph PROPERTIES TIMEOUT 420 ENVIRONMENT "AMIGO_RUN_RTF=50")
 endif()
