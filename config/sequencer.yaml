@@ -20,7 +20,7 @@ sequencer:
   rest_rate_radps: 1.0e-3       # [rad/s] ... and this
   settle_hold_s: 30.0           # [s] rest confirmed after this
   tilt_max_rad: 0.6             # [rad] up-right above this tilt (the scenario's params.upright_tilt_rad)
-  tilt_ok_rad: 0.1              # [rad] up-righting done below this (min(0.1, upright_tilt_rad))
+  tilt_ok_rad: 0.35             # [rad] up-righting done below this (the scenario's params.upright_ok_rad, default 0.35)
   upright_timeout_s: 600.0      # [s] per attempt, from the entry or the last step out of contact
   upright_airborne_max_s: 3600.0 # [s] an attempt also ends after this long out of contact
   upright_max_attempts: 3

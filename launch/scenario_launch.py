@@ -23,7 +23,7 @@ runner (./amigo sim) flies, with the same on-board executive (amigo_gnc hopexec.
   params.max_hop_m, cone_rad, escape_fraction, tof_factor, popup_apex_s, site_tolerance_m,
          max_correction_hops, upright_mode, gravity_refresh_m -> sequencer hopexec/*
   params.dwell_s       -> sequencer/science_dwell_s (--dwell-s overrides)
-  params.upright_tilt_rad -> sequencer/tilt_max_rad, tilt_ok_rad = min(0.1, it) (as mission.c)
+  params.upright_tilt_rad -> sequencer/tilt_max_rad; params.upright_ok_rad (default 0.35) -> sequencer/tilt_ok_rad (as mission.c)
   params.gains_file    -> its keys into the attitude controller (the ASMC gains; dt_s stays params.dt_s)
   params.thrust_n, isp_s, propellant_kg -> actuators/* of the bridge, controller, planner, sequencer, dynamics
   params.K_*, C_*, mu  -> the dynamics node's contact/*
@@ -165,9 +165,9 @@ def main():
     if dwell is not None:
         seq_over["science_dwell_s"] = float(dwell)
     if "upright_tilt_rad" in params:
-        tilt = float(params["upright_tilt_rad"])
-        seq_over["tilt_max_rad"] = tilt
-        seq_over["tilt_ok_rad"] = min(0.1, tilt)
+        seq_over["tilt_max_rad"] = float(params["upright_tilt_rad"])
+    # up-righting done below params.upright_ok_rad (the batch runner's default 0.35 rad, scenario.c)
+    seq_over["tilt_ok_rad"] = float(params.get("upright_ok_rad", 0.35))
     initial = {}
     for i, r in enumerate(robots):
         if not isinstance(r, dict):
@@ -201,8 +201,11 @@ def main():
         world["contact"] = contact
     if act:
         world["actuators"] = {k: v for k, v in act.items() if k in ("thrust_n", "isp_s")}
+    # a scenario is flown in lockstep (the dynamics node waits for every robot's command of each control
+    # instant, as the batch runner applies it): reproducible, independent of machine load
+    world["lockstep"] = bool(getattr(a, "lockstep", True))
     with open(base + "-world.yaml", "w") as f:
-        yaml.safe_dump(world or {"scenario": str(sc.get("scenario", ""))}, f, default_flow_style=None)
+        yaml.safe_dump(world, f, default_flow_style=None)
 
     q = quoteattr
     lines = ['<?xml version="1.0"?>',

@@ -10,7 +10,7 @@
 #   - run.bag holds the documented robot topics (odom, robot_status, events) and /clock;
 #   - report.md and at least one PNG exist; events.log has the robot's transitions.
 set -euo pipefail
-ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+ROOT="$(cd "$(dirname "$(readlink -f "$0")")/.." && pwd)"  # the repository (the test dir is a symlink in catkin_ws)
 SCEN="${1:-$ROOT/scenarios/bennu_single_hop.yaml}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT

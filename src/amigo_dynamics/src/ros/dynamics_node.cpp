@@ -152,10 +152,17 @@ public:
         tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
         for (auto &r : robots_) connect(nh, *r);
         wall0_ = std::chrono::steady_clock::now();
-        timer_ = nh.createWallTimer(ros::WallDuration(steps_per_tick_ * dt_s_ / rtf_), &DynamicsShim::tick, this);
+        lockstep_ = pnh.param("lockstep", false);
+        lockstep_timeout_s_ = pnh.param("lockstep_timeout_s", 2.0);
+        if (!std::isfinite(lockstep_timeout_s_) || !(lockstep_timeout_s_ > 0)) fatal(pnh, "lockstep_timeout_s must be > 0");
+        // lockstep polls for the commands every millisecond (at most the free-running period) and paces itself
+        const double tick_wall_s = steps_per_tick_ * dt_s_ / rtf_;
+        timer_ = nh.createWallTimer(ros::WallDuration(lockstep_ ? std::min(tick_wall_s, 0.001) : tick_wall_s),
+                                    &DynamicsShim::tick, this);
         ROS_INFO("dynamics: %zu robot(s) on %s (%zu faces), dt %.4g s, /clock every %.4g s, RK4 h %.4g s (free flight "
-                 "%.4g s), %.4g x real time",
-                 robots_.size(), body_.c_str(), n_faces_, dt_s_, steps_per_tick_ * dt_s_, h_s_, h_free_s_, rtf_);
+                 "%.4g s), %.4g x real time%s",
+                 robots_.size(), body_.c_str(), n_faces_, dt_s_, steps_per_tick_ * dt_s_, h_s_, h_free_s_, rtf_,
+                 lockstep_ ? " at most, lockstep" : "");
     }
 
     ~DynamicsShim() {
@@ -377,7 +384,37 @@ private:
     }
 
     // ---- the step ----
+    // lockstep (opt-in, ~lockstep): before a tick integrates past the clock boundary t, every robot that
+    // has commanded at all must have sent its nozzle command for t (the actuator bridge stamps it with the
+    // torque command's stamp, the controller with its gate's, the sequencer with the odometry's: the
+    // command computed from the state at t), as the batch runner applies the command of t over
+    // [t, t + period). Then the graph no longer depends on message timing or machine load. A robot whose
+    // command for t has not come after lockstep_timeout_s of wall time is stepped with its last command
+    // (counted in /diagnostics lockstep_timeouts). Pacing: a tick at most every clock period / rtf.
+    bool commands_ready() const {
+        for (const auto &rp : robots_) {
+            const SimRobot &r = *rp;
+            if (!r.nozzle_cmd.valid) continue;  // its nodes have not commanded yet (start-up)
+            if (r.nozzle_cmd.value.header.stamp.toSec() < t_s_ - 1e-6) return false;
+        }
+        return true;
+    }
+
     void tick(const ros::WallTimerEvent &) {
+        if (lockstep_) {
+            const auto now = std::chrono::steady_clock::now();
+            if (now < next_tick_wall_) return;
+            if (!commands_ready()) {
+                if (!lockstep_waiting_) { lockstep_waiting_ = true; lockstep_wait0_ = now; }
+                if (std::chrono::duration<double>(now - lockstep_wait0_).count() < lockstep_timeout_s_) return;
+                diag_.inc("lockstep_timeouts");
+                ROS_WARN_THROTTLE(10.0, "dynamics: lockstep: a robot's command for t=%.2f s missing after %.1f s wall; "
+                                  "stepping with its last command", t_s_, lockstep_timeout_s_);
+            }
+            lockstep_waiting_ = false;
+            next_tick_wall_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(steps_per_tick_ * dt_s_ / rtf_));
+        }
         const auto w0 = std::chrono::steady_clock::now();
         for (long i = 0; i < steps_per_tick_; ++i) step();
         rosgraph_msgs::Clock c;
@@ -619,6 +656,9 @@ private:
     long steps_per_tick_ = 1;
     double dt_s_ = 0, rtf_ = 0, publish_period_s_ = 0, joint_state_period_s_ = 0, cmd_timeout_s_ = 0, h_s_ = 0,
            h_free_s_ = 0, recenter_m_ = 0;
+    bool lockstep_ = false, lockstep_waiting_ = false;
+    double lockstep_timeout_s_ = 2.0;
+    std::chrono::steady_clock::time_point next_tick_wall_{}, lockstep_wait0_{};
     double patch_margin_m_ = 0, patch_rebuild_m_ = 0;
     int patch_max_faces_ = 0;
     double sleep_speed_mps_ = 0, sleep_rate_radps_ = 0;
