@@ -13,8 +13,9 @@ thrust_n: 30.0e-6
 # direction (eq 8): inner 4.5e-7, outer 1.05e-6, both 1.5e-6 N m.
 r_inner_m: 0.015
 r_outer_m: 0.035
-# [m] z of the chip plane from the CoM (bottom face of the cube; no effect on torque, thrust is along z).
-chip_z_B_m: -0.0789
+# [m] z of the chip plane (the nozzle exits) from the CoM of the URDF robot (urdf/amigo.urdf, = robot.c and
+# amigo_actuators_params_default(); no effect on torque, thrust is along z).
+chip_z_B_m: -0.0886290517099
 # [s] specific impulse (ASSUMED, sublimate cold gas 50-70 s): 5.1e-8 kg/s per open nozzle at 30 uN.
 isp_s: 60.0
 g0_mps2: 9.80665
