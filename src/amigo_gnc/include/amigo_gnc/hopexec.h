@@ -240,6 +240,25 @@ amigo_status amigo_hopexec_status_get(const amigo_hopexec *x, amigo_hopexec_stat
 /** Route after projection. @return AMIGO_OK or AMIGO_ERR_NULL. */
 amigo_status amigo_hopexec_route(const amigo_hopexec *x, size_t *n_sites, double sites_A_m[][3]);
 
+/* ------------------------------------------------------------------ field helpers */
+
+/**
+ * The executive's linearised field on @p grav (field_cache.h Taylor cache re-anchored when the point
+ * moved more than @p refresh_m, 0 = at every update; fallback factor 1e6: the Taylor model holds over a
+ * whole step however far it goes). The batch runner's robot dynamics use the same cache.
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, AMIGO_ERR_RANGE (refresh_m < 0), or
+ *         amigo_field_cache_init's error
+ */
+amigo_status amigo_hopexec_field_cache_init(const amigo_polygrav *grav, double refresh_m, amigo_field_cache *c);
+
+/**
+ * Effective gravity (polyhedral gravity + centrifugal of the spin) at @p r_A_m, exact.
+ * @param U_m2ps2 [m^2/s^2] optional: the gravitational potential there (NULL = not wanted)
+ * @return AMIGO_OK, AMIGO_ERR_NULL, AMIGO_ERR_NONFINITE, or amigo_polygrav_eval's error
+ */
+amigo_status amigo_hopexec_g_eff(const amigo_hopexec_world *w, const double r_A_m[3], double g_eff_A_mps2[3],
+                                 double *U_m2ps2);
+
 /* ------------------------------------------------------------------ burn planner */
 
 /** Result of a burn re-targeting. */

@@ -34,6 +34,14 @@ static amigo_status gcache_update(amigo_field_cache *c, const double r[3])
     return amigo_field_cache_update(c, r, NULL);
 }
 
+amigo_status amigo_hopexec_field_cache_init(const amigo_polygrav *grav, double refresh_m, amigo_field_cache *c)
+{
+    if (!grav || !c) return AMIGO_ERR_NULL;
+    if (!isfinite(refresh_m)) return AMIGO_ERR_NONFINITE;
+    if (refresh_m < 0) return AMIGO_ERR_RANGE;
+    return gcache_init(c, grav, refresh_m);
+}
+
 /* effective gravity (gravity + centrifugal) at r, exact */
 static amigo_status g_eff_at(const amigo_hopexec_world *w, const double r[3], double geff[3], double *U)
 {
@@ -46,6 +54,20 @@ static amigo_status g_eff_at(const amigo_hopexec_world *w, const double r[3], do
     amigo_v3_cross(wwr, w->omega_AN_A_radps, wr);
     amigo_v3_sub(geff, s.g_A_mps2, wwr);
     if (U) *U = s.U_m2ps2;
+    return AMIGO_OK;
+}
+
+amigo_status amigo_hopexec_g_eff(const amigo_hopexec_world *w, const double r_A_m[3], double g_eff_A_mps2[3],
+                                 double *U_m2ps2)
+{
+    if (!w || !w->grav || !r_A_m || !g_eff_A_mps2) return AMIGO_ERR_NULL;
+    if (!amigo_v3_isfinite(r_A_m) || !amigo_v3_isfinite(w->omega_AN_A_radps) || !amigo_v3_isfinite(w->r_CO_A_m))
+        return AMIGO_ERR_NONFINITE;
+    double g[3], U;
+    amigo_status st = g_eff_at(w, r_A_m, g, &U);
+    if (st < 0) return st;
+    amigo_v3_copy(g_eff_A_mps2, g);
+    if (U_m2ps2) *U_m2ps2 = U;
     return AMIGO_OK;
 }
 

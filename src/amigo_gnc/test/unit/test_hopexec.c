@@ -572,6 +572,29 @@ START_TEST(test_planner_errors)
     ck_assert_double_le(fabs(bp.burn_s * aT - amigo_v3_norm(bp.dv_A_mps)), 1e-12);
     amigo_hopexec_planner_destroy(pl);
     amigo_hopexec_planner_destroy(NULL);
+    /* field helpers: g_eff = g - omega x (omega x r) (exact polyhedron, here recomputed independently) */
+    double ge[3], U = 0, nanv[3] = { NAN, 0, 0 };
+    ck_assert_int_eq(amigo_hopexec_g_eff(NULL, r0, ge, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_hopexec_g_eff(&w.hw, NULL, ge, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_hopexec_g_eff(&w.hw, r0, NULL, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_hopexec_g_eff(&w.hw, nanv, ge, NULL), AMIGO_ERR_NONFINITE);
+    ck_assert_int_eq(amigo_hopexec_g_eff(&w.hw, r0, ge, &U), AMIGO_OK);
+    amigo_field_sample fs;
+    ck_assert_int_eq(amigo_polygrav_eval(w.g, r0, &fs), AMIGO_OK);
+    const double om = w.hw.omega_AN_A_radps[2];
+    const double ref[3] = { fs.g_A_mps2[0] + om * om * r0[0], fs.g_A_mps2[1] + om * om * r0[1], fs.g_A_mps2[2] };
+    for (int k = 0; k < 3; ++k) ck_assert_double_le(fabs(ge[k] - ref[k]), 1e-15 + 1e-12 * amigo_v3_norm(ref));
+    ck_assert_double_eq(U, fs.U_m2ps2);
+    amigo_field_cache fc;
+    ck_assert_int_eq(amigo_hopexec_field_cache_init(NULL, 0.5, &fc), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_hopexec_field_cache_init(w.g, 0.5, NULL), AMIGO_ERR_NULL);
+    ck_assert_int_eq(amigo_hopexec_field_cache_init(w.g, NAN, &fc), AMIGO_ERR_NONFINITE);
+    ck_assert_int_eq(amigo_hopexec_field_cache_init(w.g, -1.0, &fc), AMIGO_ERR_RANGE);
+    ck_assert_int_eq(amigo_hopexec_field_cache_init(w.g, 0.5, &fc), AMIGO_OK);
+    amigo_field_sample fc_s;
+    ck_assert_int_eq(amigo_field_cache_update(&fc, r0, NULL), AMIGO_OK);
+    ck_assert_int_eq(amigo_field_cache_eval(&fc, r0, &fc_s), AMIGO_OK);
+    for (int k = 0; k < 3; ++k) ck_assert_double_le(fabs(fc_s.g_A_mps2[k] - fs.g_A_mps2[k]), 1e-15); /* at the anchor */
     world_free(&w);
 }
 END_TEST

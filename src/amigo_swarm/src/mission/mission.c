@@ -28,20 +28,9 @@
 
 /* ================================================================== gravity cache */
 
-/* The robots' and the burn planner's linearised field: the core Taylor cache (amigo_dynamics/
- * field_cache.h: g = g0 + H0 d, U = U0 + g0.d + d.H0 d / 2, H and Laplacian from the anchor),
- * re-anchored (one exact evaluation) by gcache_update when the point moved more than refresh_m
- * (refresh_m = 0: every update). fallback_factor 1e6 keeps the Taylor model on every stage of a step
- * however far the step goes (the behaviour of the former local cache). */
-static amigo_status gcache_init(amigo_field_cache *c, const amigo_polygrav *g, double refresh_m)
-{
-    amigo_field_cache_params p = amigo_field_cache_params_default();
-    p.radius_m = refresh_m > 0 ? refresh_m : 1e-9;
-    p.fallback_factor = 1e6;
-    amigo_field ex = amigo_polygrav_field(g);
-    return amigo_field_cache_init(&p, &ex, c);
-}
-
+/* The robots' linearised field: the executive's (amigo_hopexec_field_cache_init: the core Taylor cache,
+ * re-anchored when the robot moved more than gravity_refresh_m), shared by the robot's dynamics and its
+ * executive. */
 static amigo_status gcache_update(amigo_field_cache *c, const double r[3])
 {
     return amigo_field_cache_update(c, r, NULL);
@@ -80,19 +69,11 @@ void amigo_mission_world_destroy(amigo_mission_world *w)
     free(w);
 }
 
-/* effective gravity (gravity + centrifugal) at r */
+/* effective gravity (gravity + centrifugal) at r: the executive's */
 static amigo_status g_eff_at(const amigo_mission_world *w, const double r[3], double geff[3], double *U)
 {
-    amigo_field_sample s;
-    amigo_status st = amigo_polygrav_eval(w->grav, r, &s);
-    if (st < 0) return st;
-    double rho[3], wr[3], wwr[3];
-    amigo_v3_sub(rho, r, w->com_A_m);
-    amigo_v3_cross(wr, w->omega_AN_A, rho);
-    amigo_v3_cross(wwr, w->omega_AN_A, wr);
-    amigo_v3_sub(geff, s.g_A_mps2, wwr);
-    if (U) *U = s.U_m2ps2;
-    return AMIGO_OK;
+    amigo_hopexec_world hw = world_of(w, NULL);
+    return amigo_hopexec_g_eff(&hw, r, geff, U);
 }
 
 /* flat-ground ballistic estimate of the launch speed of a hop of length D at local gravity g with the
@@ -853,7 +834,7 @@ amigo_status amigo_mission_create(const amigo_mission_world *w, const amigo_scen
         r->sqp.tilt_max_rad = P->upright_tilt_rad;
         r->sqp.tilt_ok_rad = P->upright_ok_rad; /* scenario.h: 0.35 rad by default (was min(0.1, tilt_max)) */
         /* gravity and world */
-        st = gcache_init(&r->gc, w->grav, P->gravity_refresh_m);
+        st = amigo_hopexec_field_cache_init(w->grav, P->gravity_refresh_m, &r->gc);
         if (st < 0) { amigo_mission_destroy(m); return amigo_errbuf_set(err, st, "mission: robot %s gravity cache", sr->name); }
         r->rw.gravity = P->gravity_refresh_m > 0 ? amigo_field_cache_field(&r->gc) : r->gc.exact;
         r->rw.terrain = w->bvh;
