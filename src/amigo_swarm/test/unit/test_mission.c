@@ -27,6 +27,7 @@
 #include "amigo_dynamics/vec.h"
 #include "amigo_swarm/mission.h"
 #include "amigo_swarm/scenario.h"
+#include "tmp_files.h"
 
 static amigo_scenario SC;
 static char g_dir[256];
@@ -38,31 +39,14 @@ static char g_dir[256];
         ck_assert_msg(amigo_mission_create((w), (sc), &rp_, 0, 0, (m), (eb)) == AMIGO_OK, "%s", (eb)->msg);            \
     } while (0)
 
-static const char *write_file(const char *name, const char *text)
-{
-    static char path[512];
-    snprintf(path, sizeof path, "%s/%s", g_dir, name);
-    FILE *f = fopen(path, "w");
-    ck_assert_ptr_nonnull(f);
-    fputs(text, f);
-    fclose(f);
-    return path;
-}
+static const char *write_file(const char *name, const char *text) { return tmp_write_file(g_dir, name, text); }
 
 static void setup(void)
 {
-    snprintf(g_dir, sizeof g_dir, "/tmp/amigo_test_mission_%ld", (long)getpid());
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "mkdir -p %s", g_dir);
-    ck_assert_int_eq(system(cmd), 0);
+    tmp_dir_make(g_dir, sizeof g_dir, "mission");
 }
 
-static void teardown(void)
-{
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", g_dir);
-    if (system(cmd) != 0) { /* best effort */ }
-}
+static void teardown(void) { tmp_dir_remove(g_dir); }
 
 /* coarse Itokawa for the geometric checks (fast) */
 #define BODY_COARSE                                                                                                   \

@@ -10,39 +10,23 @@
 #include <unistd.h>
 
 #include "amigo_swarm/scenario.h"
+#include "tmp_files.h"
 
 static char g_dir[256];
 static amigo_scenario SC;
 
-static const char *write_file(const char *name, const char *text)
-{
-    static char path[512];
-    snprintf(path, sizeof path, "%s/%s", g_dir, name);
-    FILE *f = fopen(path, "w");
-    ck_assert_ptr_nonnull(f);
-    fputs(text, f);
-    fclose(f);
-    return path;
-}
+static const char *write_file(const char *name, const char *text) { return tmp_write_file(g_dir, name, text); }
 
 static void setup(void)
 {
-    snprintf(g_dir, sizeof g_dir, "/tmp/amigo_test_scenario_%ld", (long)getpid());
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "mkdir -p %s", g_dir);
-    ck_assert_int_eq(system(cmd), 0);
+    tmp_dir_make(g_dir, sizeof g_dir, "scenario");
     /* a tiny shape file the scenario can reference */
     write_file("cube.obj", "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
                            "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\n"
                            "f 4 1 5\nf 4 5 8\n");
 }
 
-static void teardown(void)
-{
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", g_dir);
-    if (system(cmd) != 0) { /* best effort */ }
-}
+static void teardown(void) { tmp_dir_remove(g_dir); }
 
 #define BODY "body:\n  name: cube\n  shape: cube.obj\n  units: m\n  gm_m3s2: 1.5\n  period_s: 3600\n"
 #define ROBOT "robots:\n  - name: r1\n    start_m: [0, 0, 1]\n    sites_m: [[1, 0, 0], [0, 1, 0]]\n"
